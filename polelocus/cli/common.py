@@ -524,7 +524,7 @@ def progress_bar(desc, unit="step", quiet=False):
     return update
 
 
-def labelled_bars(prefix, quiet=False):
+def labelled_bars(prefix, quiet=False, unit="step"):
     """``progress(label, done, total)`` drawing one bar per label (None if quiet).
 
     Parameters
@@ -533,6 +533,8 @@ def labelled_bars(prefix, quiet=False):
         Written before each bar's label (a float label is shown as ``"<label> km/h"``).
     quiet : bool
         No bars: return None.
+    unit : str
+        Name of one unit of work (see :func:`progress_bar`).
 
     Returns
     -------
@@ -546,5 +548,7 @@ def labelled_bars(prefix, quiet=False):
 
     def progress(label, done, total):
         key = f"{label:g} km/h" if isinstance(label, float) else str(label)
-        bars.setdefault(key, progress_bar(f"{prefix} {key}"))(done, total)
+        if done == 0 or key not in bars:        # a new batch under the same label: a new bar
+            bars[key] = progress_bar(f"{prefix} {key}".strip(), unit=unit)
+        bars[key](done, total)
     return progress

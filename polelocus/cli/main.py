@@ -33,13 +33,14 @@ exit status: 0 ok, 1 failed computation or check, 2 bad input"""
 def parser():
     """The argument parser of every command (also used to document them)."""
     from polelocus._version import __version__
-    from polelocus.cli import dynamics, poles
+    from polelocus.cli import dynamics, poles, studies
     p = Parser(prog="polelocus", description=DESCRIPTION, epilog=EPILOG)
     p.add_argument("--version", action="version", version=f"polelocus {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser,
                            metavar="COMMAND")
     poles.register(sub)
     dynamics.register(sub)
+    studies.register(sub)
     return p
 
 

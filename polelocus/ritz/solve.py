@@ -308,7 +308,7 @@ class PoleSummary(Result):
     notes: tuple[str, ...] = ()
 
 
-def pole_summary(model, dropper_lengths=None):
+def pole_summary(model, dropper_lengths=None, bare=None):
     """Per-group damping of ``model``'s damper layout and what it adds to the bare line.
 
     Parameters
@@ -317,6 +317,9 @@ def pole_summary(model, dropper_lengths=None):
     dropper_lengths : array_like, optional
         Dropper lengths in m (e.g. ``Run.dropper_lengths``, the run's FE statics); default
         the closed-form string statics.
+    bare : PoleSet, optional
+        The poles of the same line without added dampers at the same dropper lengths
+        (computed when not given; a study passes them once for all its designs).
 
     Returns
     -------
@@ -329,7 +332,9 @@ def pole_summary(model, dropper_lengths=None):
     """
     warn_if_too_few_terms(model)                  # once, not for each of the two solves
     ps = _poles(model, dropper_lengths=dropper_lengths)
-    bare = _poles(model.replace(dampers=type(model.dampers)()), dropper_lengths=dropper_lengths)
+    if bare is None:
+        bare = _poles(model.replace(dampers=type(model.dampers)()),
+                      dropper_lengths=dropper_lengths)
     groups = np.unique(ps.group)
 
     def per_group(values, fn, group):

@@ -1,2 +1,3 @@
-"""How work runs: one executor (serial or a process pool) with worker set-up, thread limits
-and progress callbacks in one place."""
+"""How work runs: one executor interface (serial, a local process pool, a Dask cluster) with
+worker set-up, thread limits and progress callbacks in one place, and the persistent
+evaluation store of a study folder (SQLite)."""

@@ -18,7 +18,7 @@ import signal
 import sys
 import threading
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
 from polelocus.errors import ParameterError
 
@@ -129,7 +129,7 @@ def _work(value):
 
 
 class Executor:
-    """Evaluate ``problem(value)`` for many values, in order.
+    """Evaluate ``problem(value)`` for many values, in order or as they finish.
 
     Parameters
     ----------
@@ -145,6 +145,13 @@ class Executor:
 
     def __init__(self, workers=None):
         self.workers = default_workers() if workers is None else int(workers)
+
+    def _pool(self, problem):
+        # the kernel's parent-death signal follows the thread that forked the worker: ask for
+        # it only when that is the main thread (the pool forks from the thread that submits)
+        pdeathsig = threading.current_thread() is threading.main_thread()
+        return ProcessPoolExecutor(self.workers, initializer=_init_worker,
+                                   initargs=(problem, os.getpid(), pdeathsig, self.workers))
 
     def map(self, problem, values, chunksize=None):
         """Yield ``problem(v)`` for each of ``values`` in order.
@@ -166,14 +173,54 @@ class Executor:
             yield from (problem(v) for v in values)
             return
         chunk = chunksize or max(1, len(values) // (4 * self.workers))
-        # the kernel's parent-death signal follows the thread that forked the worker: ask for
-        # it only when that is the main thread (the pool forks from the thread that submits)
-        pdeathsig = threading.current_thread() is threading.main_thread()
-        ex = ProcessPoolExecutor(self.workers, initializer=_init_worker,
-                                 initargs=(problem, os.getpid(), pdeathsig, self.workers))
+        ex = self._pool(problem)
         try:
             yield from ex.map(_work, values, chunksize=chunk)
         except _WorkerParameterError as err:
             raise ParameterError(err.field, err.detail) from None
+        finally:          # an error or an early stop: drop the tasks not started yet
+            ex.shutdown(wait=True, cancel_futures=True)
+
+    def as_completed(self, problem, values):
+        """Yield ``(index, problem(values[index]))`` as the evaluations finish.
+
+        Parameters
+        ----------
+        problem : callable
+            Picklable for a pool. An exception it raises propagates to the caller (and
+            stops the loop): a problem that expects some evaluations to fail catches
+            those itself and returns a failed result.
+        values : sequence
+
+        Yields
+        ------
+        tuple (int, object)
+            The index of the value in ``values`` and its result; in the order of
+            ``values`` when serial, in the order the workers finish otherwise.
+
+        Notes
+        -----
+        One pool task per value (an evaluation takes seconds, so the per-task cost does
+        not matter and a result is reported as soon as it exists). Stopping early (closing
+        the generator, ``break`` in a ``for`` loop, or an error) cancels the evaluations
+        not started yet and waits for the running ones to end, as :meth:`map` does.
+        """
+        values = list(values)
+        if self.workers <= 1:
+            for i, v in enumerate(values):
+                yield i, problem(v)
+            return
+        ex = self._pool(problem)
+        try:
+            pending = {ex.submit(_work, v): i for i, v in enumerate(values)}
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in sorted(done, key=pending.get):   # ties: in order of values
+                    i = pending.pop(fut)
+                    try:
+                        result = fut.result()
+                    except _WorkerParameterError as err:
+                        raise ParameterError(err.field, err.detail) from None
+                    yield i, result
         finally:          # an error or an early stop: drop the tasks not started yet
             ex.shutdown(wait=True, cancel_futures=True)

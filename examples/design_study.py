@@ -1,0 +1,51 @@
+"""The damper design study of docs/theory.rst, "Design studies", on the EN 50318 AC-Simple line.
+
+One damper per span, the same in every span: offset -10 to +10 m from the support in 1 m
+steps, value 40 to 300 N s/m in steps of 20 (21 x 14 = 294 designs), at 275 and 320 km/h
+with two pantographs 200 m apart: the full grid (588 transients), the NSGA-II search at
+each speed (reusing the grid's evaluations), the Pareto fronts, the recommendation per
+speed, the pole-metric screening, the best / worst / reference force histories and the
+speed (250-330 km/h) and spacing (100 m, 200 m) sweep of the recommended design.
+
+Run ``python examples/design_study.py [OUTDIR]`` (about 25 minutes on 2 cores), or
+``--quick`` for the setting the test suite runs (offsets every 5 m, values every 130 N s/m,
+population 8 for 3 generations, 3 sweep speeds at one spacing: about 2 minutes). The study
+folder keeps every evaluation in ``study.sqlite``: an interrupted run resumes.
+"""
+
+import sys
+
+from polelocus.model.presets import preset
+from polelocus.studies.design import StudyRunner, design_study
+from polelocus.studies.spec import quick, study_from_dict
+from polelocus.views.studies import design_markdown, write_design_study
+
+
+def make_study(fast=False):
+    """The study of the module docstring (``fast``: the quick setting)."""
+    study = study_from_dict({"study": {"name": "en50318-dampers",
+                                       "speeds_kmh": [275.0, 320.0]}},
+                            model=preset("en50318-ac-simple"))
+    if fast:
+        study = quick(study)
+    return study
+
+
+def run(outdir, fast=False, progress=None):
+    """Run (or resume) the study in ``outdir`` and write its outputs; return the
+    :class:`~polelocus.studies.design.DesignStudy`."""
+    runner = StudyRunner(make_study(fast), outdir, progress=progress)
+    try:
+        ds = design_study(runner)
+    finally:
+        runner.close()
+    write_design_study(outdir, ds)
+    return ds
+
+
+if __name__ == "__main__":
+    args = [a for a in sys.argv[1:] if a != "--quick"]
+    from polelocus.cli.common import labelled_bars
+    ds = run(args[0] if args else "reports/design-study", fast="--quick" in sys.argv,
+             progress=labelled_bars(""))
+    print(design_markdown(ds.results, ds.recommended, ds.screening, ds.sweep))

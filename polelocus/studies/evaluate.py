@@ -1,0 +1,267 @@
+"""One evaluation of a design study: a transient of one design at one speed, or its poles.
+
+An :class:`EvalCase` holds everything that determines its result, and its ``key`` is a
+hash of exactly that (the model with its damper layout and pantograph spacing, the speed,
+the statistic filter, the solver settings inside the model, the kind of evaluation and the
+polelocus version), so a stored result is reused only for the same question asked by the
+same version. :func:`evaluate` runs in a worker process (local pool or Dask) and returns a
+plain record; it never raises for a computation that fails: a
+:class:`~polelocus.errors.ConvergenceError` (or any other error) becomes a ``"failed"``
+record with its reason, so one bad design does not stop a study.
+"""
+
+import dataclasses
+import time
+import traceback
+import warnings
+
+import numpy as np
+
+from polelocus._version import __version__
+from polelocus.errors import PolelocusError
+from polelocus.model.params import DamperLayout, Model
+from polelocus.studies.spec import Design, digest
+
+__all__ = ["EvalCase", "transient_case", "poles_case", "curves_case", "evaluate",
+           "pole_metric"]
+
+#: Kinds of evaluation held by a study store.
+KINDS = ("transient", "poles", "curves")
+
+
+@dataclasses.dataclass(frozen=True)
+class EvalCase:
+    """One evaluation to run (picklable; sent to a worker).
+
+    Attributes
+    ----------
+    kind : {"transient", "poles"}
+    key : str
+        SHA-256 of everything that determines the result (see the module docstring).
+    model : Model
+        The model with the design's damper layout and the pantograph spacing.
+    design : Design
+    speed_kmh : float
+        Train speed in km/h (NaN for ``"poles"``).
+    spacing : float
+        Pantograph spacing in m.
+    filter : str
+        Filter of the 0-20 Hz statistics.
+    dropper_lengths : tuple of float
+        Dropper lengths in m for ``"poles"`` (the line's FE statics); ``()`` for the string
+        statics.
+    """
+
+    kind: str
+    key: str
+    model: Model
+    design: Design
+    speed_kmh: float
+    spacing: float
+    filter: str
+    dropper_lengths: tuple = ()
+
+
+def _model_for(study, design, spacing, model=None):
+    base = (model or study.model)
+    op = base.operation.replace(spacing=float(spacing))
+    return base.replace(dampers=design.layout(base.line), operation=op)
+
+
+def _key(kind, model, **extra):
+    m = model.to_dict()
+    m.pop("name", None)                   # a name never changes a result
+    return digest({"kind": kind, "model": m, "version": __version__, **extra})
+
+
+def transient_case(study, design, speed_kmh, spacing=None, model=None):
+    """The transient evaluation of ``design`` at ``speed_kmh``.
+
+    Parameters
+    ----------
+    study : Study
+    design : Design
+        ``Design()`` for the line without added dampers.
+    speed_kmh : float
+    spacing : float, optional
+        Pantograph spacing in m; default the study's.
+    model : Model, optional
+        A variant of the study's model (a parameter sweep); default the study's.
+
+    Returns
+    -------
+    EvalCase
+    """
+    spacing = study.spacing if spacing is None else float(spacing)
+    m = _model_for(study, design, spacing, model)
+    key = _key("transient", m, speed_kmh=float(speed_kmh), filter=study.study.filter)
+    return EvalCase("transient", key, m, design, float(speed_kmh), spacing, study.study.filter)
+
+
+def poles_case(study, design, dropper_lengths=(), model=None):
+    """The pole summary of ``design`` (independent of speed and spacing).
+
+    Parameters
+    ----------
+    study : Study
+    design : Design
+    dropper_lengths : sequence of float, optional
+        Dropper lengths in m (the line's FE statics); default the string statics.
+    model : Model, optional
+        A variant of the study's model; default the study's.
+
+    Returns
+    -------
+    EvalCase
+    """
+    m = _model_for(study, design, study.spacing, model)
+    lengths = tuple(round(float(x), 12) for x in dropper_lengths)
+    pole_part = {"line": m.line.to_dict(), "dampers": m.dampers.to_dict(),
+                 "poles": m.poles.to_dict()}
+    key = digest({"kind": "poles", "model": pole_part, "dropper_lengths": list(lengths),
+                  "version": __version__})
+    return EvalCase("poles", key, m, design, float("nan"), study.spacing, study.study.filter,
+                    lengths)
+
+
+def curves_case(study, design, speed_kmh):
+    """The force histories of ``design`` at ``speed_kmh`` (figures of the best, the worst
+    and the reference designs).
+
+    Parameters
+    ----------
+    study : Study
+    design : Design
+    speed_kmh : float
+
+    Returns
+    -------
+    EvalCase
+        Kind ``"curves"``: the transient again, keeping its filtered contact forces and
+        one-span moving standard deviations (every ``CURVE_STEP``-th sample).
+    """
+    c = transient_case(study, design, speed_kmh)
+    key = digest({"kind": "curves", "transient": c.key, "step": CURVE_STEP})
+    return dataclasses.replace(c, kind="curves", key=key)
+
+
+#: Sample step of the stored force histories (0.5 ms x 4 = 2 ms: 25 samples per 20 Hz
+#: period, enough for figures; the statistics are computed on every sample).
+CURVE_STEP = 4
+
+_BARE_CACHE = {}
+
+
+def _bare_poles(model, lengths):
+    """Poles of the line without added dampers, kept per worker (one line per study)."""
+    from polelocus.ritz.solve import poles
+
+    bare = model.replace(dampers=DamperLayout())
+    k = _key("bare", bare, dropper_lengths=list(lengths))
+    if k not in _BARE_CACHE:
+        _BARE_CACHE.clear()
+        _BARE_CACHE[k] = poles(bare, dropper_lengths=list(lengths) or None)
+    return _BARE_CACHE[k]
+
+
+def _run_transient(case):
+    from polelocus.en50318.validation import run_statistics
+    from polelocus.fe.transient import simulate
+
+    run = simulate(case.model, case.speed_kmh)
+    stats = run_statistics(run, case.model, filter_method=case.filter)
+    payload = {"design": case.design.to_dict(), "speed_kmh": case.speed_kmh,
+               "spacing": case.spacing, "filter": case.filter,
+               "statistics": {label: s.to_dict() for label, s in stats.items()},
+               "dropper_lengths": [float(x) for x in run.dropper_lengths],
+               "notes": list(run.notes)}
+    return payload, run.timings["wall"]
+
+
+def _run_curves(case):
+    from polelocus.en50318.curves import run_curves
+    from polelocus.fe.transient import simulate
+
+    run = simulate(case.model, case.speed_kmh)
+    curves = run_curves(run, case.model, filter_method=case.filter)
+    q = CURVE_STEP
+    out = {}
+    for label, fh in curves["force"].items():
+        x, mstd = curves["moving_std"][label]
+        out[label] = {"x": np.round(fh.distance[::q], 4).tolist(),
+                      "force_0_20": np.round(fh.force_0_20[::q], 3).tolist(),
+                      "moving_std": np.round(mstd[::q], 3).tolist()}
+    return {"design": case.design.to_dict(), "speed_kmh": case.speed_kmh,
+            "spacing": case.spacing, "filter": case.filter, "step": q,
+            "dt": float(run.t[1] - run.t[0]), "pantographs": out,
+            "section": [case.model.operation.analysis_start,
+                        case.model.operation.analysis_end]}, run.timings["wall"]
+
+
+def _run_poles(case):
+    from polelocus.ritz.solve import pole_summary
+
+    lengths = list(case.dropper_lengths) or None
+    summary = pole_summary(case.model, dropper_lengths=lengths,
+                           bare=_bare_poles(case.model, case.dropper_lengths))
+    return {"design": case.design.to_dict(), "summary": summary.to_dict()}, None
+
+
+_RUNNERS = {"transient": _run_transient, "poles": _run_poles, "curves": _run_curves}
+
+
+def evaluate(case):
+    """Run one evaluation; never raises for a failed computation.
+
+    Parameters
+    ----------
+    case : EvalCase
+
+    Returns
+    -------
+    dict
+        ``{"key", "kind", "status", "payload", "reason", "wall_time", "compute_time"}``:
+        status ``"done"`` with the JSON-ready payload (transient: the design, speed,
+        spacing, filter and every statistic of every pantograph; poles: the
+        :class:`~polelocus.ritz.solve.PoleSummary`), or ``"failed"`` with ``payload``
+        None and the reason; ``wall_time`` is the whole evaluation and ``compute_time``
+        the simulation alone, in s (kept out of the payload).
+    """
+    t0 = time.perf_counter()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")      # warnings of a study run are its notes
+            payload, compute = _RUNNERS[case.kind](case)
+        status, reason = "done", None
+    except PolelocusError as err:
+        payload, compute, status = None, None, "failed"
+        reason = f"{type(err).__name__}: {err}"
+    except Exception as err:                      # noqa: BLE001 - stored, never lost
+        payload, compute, status = None, None, "failed"
+        tb = traceback.extract_tb(err.__traceback__)[-1]
+        reason = f"{type(err).__name__}: {err} (at {tb.filename}:{tb.lineno})"
+    return {"key": case.key, "kind": case.kind, "status": status, "payload": payload,
+            "reason": reason, "wall_time": time.perf_counter() - t0,
+            "compute_time": compute}
+
+
+def pole_metric(summary):
+    """The pole metric of a design: its added damping summed over the groups, 1/s.
+
+    Sum over the mode groups of ``PoleSummary.added_gamma`` (the mean decay rate the
+    dampers add to each group of ``n_spans`` modes). Larger means more damping; the
+    screening ranks designs by its negative.
+
+    Parameters
+    ----------
+    summary : mapping
+        A ``PoleSummary.to_dict()`` payload.
+
+    Returns
+    -------
+    float
+    """
+    from polelocus.contract import decode
+
+    added = decode(np.ndarray, summary["added_gamma"])
+    return float(np.sum(added))

@@ -1,0 +1,239 @@
+"""Design studies end to end on a short line: store, reuse, resume, failures, bad input.
+
+The line is the 6-span test line with two pantographs 55 m apart (a run takes about 0.2 s),
+so every behaviour of a study is exercised at full fidelity in seconds: every evaluation
+is a real transient.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from polelocus.errors import ConvergenceError, ParameterError
+from polelocus.model.examples import short_model
+from polelocus.model.tomlio import dumps_model
+from polelocus.runtime.executor import Executor
+from polelocus.studies import evaluate as ev
+from polelocus.studies.design import (STORE_NAME, StudyRunner, design_study, grid, optimise,
+                                      pick_design, worst_design)
+from polelocus.studies.pareto import non_dominated
+from polelocus.studies.spec import Design, load_study
+
+STUDY = """\
+model = "short.toml"
+[study]
+name = "short"
+speeds_kmh = [200.0]
+[design]
+offset_min = -5.0
+offset_max = 5.0
+offset_step = 5.0
+value_min = 40.0
+value_max = 300.0
+value_step = 130.0
+[algorithm]
+population = 6
+generations = 2
+[sweep]
+speeds_kmh = [180.0, 200.0]
+spacings = [55.0]
+"""
+
+
+def write_study(folder, text=STUDY):
+    """A short-line study file (and its model file) in ``folder``; returns its path."""
+    model = short_model(6, n_pantographs=2, spacing=55.0)
+    (folder / "short.toml").write_text(dumps_model(model))
+    path = folder / "study.toml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.fixture()
+def study_file(tmp_path):
+    return write_study(tmp_path)
+
+
+def test_grid_results_follow_from_the_stored_statistics(study_file, tmp_path):
+    study = load_study(study_file)
+    runner = StudyRunner(study, str(tmp_path / "out"), executor=Executor(1))
+    res = grid(runner)
+    assert len(res.designs) == 9 and all(s == "done" for s in res.status)
+    # delta_sigma from the stored statistics of the design and of its reference
+    ref = runner.store.get(ev.transient_case(study, Design(), 200.0).key).payload
+    for i in (0, 4, 8):
+        d = Design.periodic(res.offset[i], res.value[i])
+        rec = runner.store.get(ev.transient_case(study, d, 200.0).key).payload
+        for p, lab in enumerate(res.labels):
+            s, s0 = rec["statistics"][lab]["std_0_20"], ref["statistics"][lab]["std_0_20"]
+            assert res.sigma[i, p] == s
+            assert res.delta[i, p] == pytest.approx(100 * (s - s0) / s0, rel=1e-12)
+    # the Pareto flags are the non-dominated rows; the pick is one of them and its worse
+    # pantograph gains at least as much as any other Pareto row's
+    assert np.array_equal(res.pareto, non_dominated(res.sigma))
+    r = pick_design(res)
+    assert res.pareto[r]
+    worst = np.max(res.delta, axis=1)
+    assert worst[r] == np.min(worst[res.pareto])
+    assert worst[worst_design(res)] == np.max(worst)
+    # an offset of +0 m puts the first damper on the pinned line end: still a valid design
+    assert np.all(np.isfinite(res.pole_metric))
+
+
+def test_a_fully_stored_study_computes_nothing_and_search_reuses_the_grid(study_file, tmp_path):
+    study = load_study(study_file)
+    out = str(tmp_path / "out")
+    first = StudyRunner(study, out, executor=Executor(1))
+    a = design_study(first, run_sweep=False)
+    assert first.computed > 0
+    t0 = time.perf_counter()
+    again = StudyRunner(study, out, executor=Executor(1))
+    b = design_study(again, run_sweep=False)
+    seconds = time.perf_counter() - t0
+    assert again.computed == 0 and again.reused > 0
+    assert seconds < 5.0
+    from polelocus.contract import same
+    assert same(a, b)
+    # the search draws from the same coarse levels as the grid: everything is reused
+    third = StudyRunner(study, out, executor=Executor(1))
+    optimise(third)
+    assert third.computed == 0
+
+
+def test_a_failed_evaluation_is_stored_with_its_reason_and_the_study_goes_on(
+        study_file, tmp_path, monkeypatch):
+    real = ev._RUNNERS["transient"]
+
+    def flaky(case):
+        if not case.design.is_reference and case.design.value == 170.0:
+            raise ConvergenceError("active set did not settle at step 1234 (planted)")
+        return real(case)
+    monkeypatch.setitem(ev._RUNNERS, "transient", flaky)
+    study = load_study(study_file)
+    runner = StudyRunner(study, str(tmp_path / "out"), executor=Executor(1))
+    res = grid(runner)
+    failed = [i for i, s in enumerate(res.status) if s == "failed"]
+    assert sorted(res.value[failed]) == [170.0] * 3
+    assert all("planted" in res.reasons[i] for i in failed)
+    assert np.all(np.isnan(res.sigma[failed]))
+    assert not res.pareto[failed].any()
+    assert len(res.failures()) == 3
+    assert runner.store.counts()["transient"]["failed"] == 3
+    # the others are complete and the recommendation is still made
+    assert sum(s == "done" for s in res.status) == 6
+    assert res.value[pick_design(res)] != 170.0
+
+
+def test_folder_of_another_study_is_refused_untouched(study_file, tmp_path):
+    study = load_study(study_file)
+    out = tmp_path / "out"
+    StudyRunner(study, str(out), executor=Executor(1)).evaluate(
+        [ev.transient_case(study, Design(), 200.0)])
+    before = (out / STORE_NAME).read_bytes()
+    other = study.replace(design=study.design.replace(value_max=170.0, value_step=130.0))
+    with pytest.raises(ParameterError, match="holds another study"):
+        StudyRunner(other, str(out), executor=Executor(1))
+    assert (out / STORE_NAME).read_bytes() == before
+
+
+@pytest.mark.parametrize("table, field", [
+    ("[design]\noffset_max = 60.0\n", "design.offset_max"),
+    ("[design]\noffset_step = 3.0\n", "design.offset_step"),
+    ("[algorithm]\nmutation_rate = 0.2\n", "algorithm.mutation_rate"),
+    ("[design]\nvalue_min = 300.0\nvalue_max = 40.0\n", "design.value_max"),
+    ("[objectives]\nstatistic = \"max\"\n", "objectives.statistic"),
+    ("[sweep]\ndesign = \"given\"\n", "sweep.design"),
+])
+def test_bad_study_files_name_the_field(tmp_path, table, field):
+    text = "model = \"short.toml\"\n" + table
+    path = write_study(tmp_path, text)
+    with pytest.raises(ParameterError) as err:
+        load_study(path)
+    assert err.value.field == field, err.value
+
+
+def _run_cli(args, cwd, **kw):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    return subprocess.run([sys.executable, "-m", "polelocus", *args], cwd=cwd,
+                          capture_output=True, text=True, env=env, **kw)
+
+
+def test_cli_bad_input_exits_2_before_any_work(study_file, tmp_path):
+    cwd = str(tmp_path)
+    r = _run_cli(["grid", study_file, "-o", "out", "--scheduler", "tcp://127.0.0.1:9"], cwd,
+                 timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert "scheduler" in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "out" / STORE_NAME).exists()
+
+
+SCRIPT = """
+import json, sys
+from polelocus.runtime.executor import Executor
+from polelocus.studies.design import StudyRunner, grid
+from polelocus.studies.spec import load_study
+study = load_study(sys.argv[1])
+runner = StudyRunner(study, sys.argv[2], executor=Executor(int(sys.argv[3])))
+res = grid(runner)
+json.dump({"computed": runner.computed, "results": res.to_dict()}, open(sys.argv[4], "w"))
+"""
+
+
+def _stored_keys(path, kind="transient"):
+    import sqlite3
+    if not os.path.exists(path):
+        return {}
+    db = sqlite3.connect(path)
+    try:
+        return dict(db.execute("SELECT key, payload FROM evaluations WHERE kind = ?",
+                               (kind,)).fetchall())
+    except sqlite3.OperationalError:
+        return {}
+    finally:
+        db.close()
+
+
+@pytest.mark.slow
+def test_kill_9_mid_study_then_restart_loses_nothing_and_computes_nothing_twice(
+        study_file, tmp_path):
+    text = STUDY.replace("value_step = 130.0", "value_step = 65.0")   # 3 x 5 designs
+    study_file = write_study(tmp_path, text)
+    script = tmp_path / "run.py"
+    script.write_text(SCRIPT)
+    out = str(tmp_path / "out")
+    store = os.path.join(out, STORE_NAME)
+    proc = subprocess.Popen([sys.executable, str(script), study_file, out, "2",
+                             str(tmp_path / "a.json")], start_new_session=True)
+    deadline = time.time() + 120
+    while len(_stored_keys(store)) < 6 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the study finished before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    before = _stored_keys(store)
+    poles_before = _stored_keys(store, "poles")
+    assert 6 <= len(before) < 16            # 15 designs and the reference
+    subprocess.run([sys.executable, str(script), study_file, out, "2",
+                    str(tmp_path / "b.json")], check=True, timeout=300)
+    b = json.loads((tmp_path / "b.json").read_text())
+    after = _stored_keys(store)
+    # nothing lost, nothing rewritten, the rest computed once
+    assert len(after) == 16
+    assert all(after[k] == v for k, v in before.items())
+    # the restart computed exactly what was missing: the transients and pole summaries
+    # not stored at the kill
+    assert b["computed"] == (16 - len(before)) + (15 - len(poles_before))
+    # an uninterrupted run in a fresh folder (same workers: BLAS rounding depends on the
+    # thread count, which the pool fixes at one per worker) gives identical results
+    fresh = str(tmp_path / "fresh")
+    subprocess.run([sys.executable, str(script), study_file, fresh, "2",
+                    str(tmp_path / "c.json")], check=True, timeout=300)
+    c = json.loads((tmp_path / "c.json").read_text())
+    assert b["results"] == c["results"]
