@@ -237,3 +237,62 @@ def test_kill_9_mid_study_then_restart_loses_nothing_and_computes_nothing_twice(
                     str(tmp_path / "c.json")], check=True, timeout=300)
     c = json.loads((tmp_path / "c.json").read_text())
     assert b["results"] == c["results"]
+
+
+def test_a_study_on_a_dask_cluster_equals_the_local_pool(study_file, tmp_path):
+    from distributed import LocalCluster
+    from polelocus.contract import same
+    from polelocus.runtime.cluster import DaskExecutor
+    study = load_study(study_file)
+    local = grid(StudyRunner(study, str(tmp_path / "local"), executor=Executor(2)))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None, host="127.0.0.1") as cluster:
+        runner = StudyRunner(study, str(tmp_path / "dask"),
+                             executor=DaskExecutor(cluster.scheduler_address))
+        try:
+            remote = grid(runner)
+        finally:
+            runner.close()
+    # transients are bit-identical; the pole summaries agree to rounding (BLAS threads)
+    assert np.array_equal(local.sigma, remote.sigma)
+    assert local.designs == remote.designs
+    np.testing.assert_allclose(local.pole_metric, remote.pole_metric, rtol=1e-8)
+    assert same(local.pareto, remote.pareto)
+
+
+def test_cli_status_and_model_print_the_study(study_file, tmp_path):
+    cwd = str(tmp_path)
+    r = _run_cli(["grid", study_file, "-o", "out", "--quiet", "--workers", "1"], cwd,
+                 timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "recommended" in r.stdout
+    for name in ("evaluations.csv", "pareto.csv", "failures.csv", "delta_maps.png",
+                 "pareto_200kmh.svg"):
+        assert (tmp_path / "out" / "grid" / "designs" / name).is_file(), name
+    s = _run_cli(["status", "out"], cwd, timeout=60)
+    assert s.returncode == 0, s.stderr
+    assert "grid: 9 evaluations: done 9, failed 0, to do 0" in s.stdout
+    m = _run_cli(["model", study_file], cwd, timeout=60)
+    assert m.returncode == 0, m.stderr
+    assert "design.offset_step" in m.stdout and "(resolved) designs" in m.stdout
+    bad = _run_cli(["status", "nowhere"], cwd, timeout=60)
+    assert bad.returncode == 2 and "holds no study" in bad.stderr
+
+
+def test_speed_and_parameter_sweeps_compare_the_design_with_the_bare_line(study_file,
+                                                                          tmp_path):
+    from polelocus.studies.design import parameter_sweep, speed_sweep
+    study = load_study(study_file)
+    runner = StudyRunner(study, str(tmp_path / "out"), executor=Executor(1))
+    design = Design.periodic(0.0, 170.0)
+    sw = speed_sweep(runner, design, "given")
+    assert sw.sigma.shape == (1, 2, 2) and (sw.status == "done").all()
+    np.testing.assert_allclose(sw.delta, 100 * (sw.sigma - sw.sigma_ref) / sw.sigma_ref)
+    # E3: mean uplift force 0.00097 v^2 + 70 N
+    np.testing.assert_allclose(sw.mean_force, 0.00097 * np.array([180.0, 200.0]) ** 2 + 70)
+    ps = parameter_sweep(runner, design, "line.contact_wire.tension", [20e3, 22e3])
+    assert ps.unit == "N" and ps.sigma.shape == (2, 1, 2)
+    # the tension changes the bare line's result (the sweep really moves the model)
+    assert ps.sigma_ref[0, 0, 0] != ps.sigma_ref[1, 0, 0]
+    with pytest.raises(ParameterError, match="sweep.parameter"):
+        parameter_sweep(runner, design, "line.no_such_field", [1.0])

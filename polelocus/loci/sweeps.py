@@ -42,7 +42,8 @@ class _DamperProblem:
 
     def __init__(self, model, kind, fixed):
         self.model, self.kind, self.fixed = model, kind, fixed
-        self.system = assemble(model.line, DamperLayout(), model.poles.n_terms)
+        self.system = assemble(model.line, DamperLayout(), model.poles.n_terms,
+                               basis=model.poles.basis)
         self.solver = solver_for(model, self.system, _n_tracked(model))
 
     def __call__(self, v):
@@ -59,7 +60,7 @@ class _ParameterProblem:
 
     def __call__(self, v):
         m = replace_path(self.model, self.path, v)
-        system = assemble(m.line, m.dampers, m.poles.n_terms)
+        system = assemble(m.line, m.dampers, m.poles.n_terms, basis=m.poles.basis)
         return _for_matching(solver_for(m, system, _n_tracked(m)).solve(vectors=True))
 
 
@@ -142,6 +143,8 @@ def locus(model, sweep, values, *, damper=None, executor=None, progress=None):
             "damper": None if sweep not in ("position", "value") else
             {"position_m": None if sweep == "position" else float(x_l),
              "value_N_s_per_m": None if sweep == "value" else float(c_l)},
+            "span_length_m": float(line.span_length),
+            "dropper_positions_m": [float(x) for x in line.droppers.positions],
             "notes": notes_for(shown) + _edge_notes(sweep, values, line)}
     return Locus(parameter=sweep, unit=unit, values=values, poles=poles_, group=group,
                  quality=quality, refinements=refinements, residual=residual, meta=meta)

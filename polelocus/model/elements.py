@@ -2,10 +2,11 @@
 
 Droppers (tension stiffness, the clamp and half the dropper mass on each wire), MW supports
 and steady arms at the interior supports, and the added dampers: one list of positions and
-values per kind. The Ritz-Galerkin assembly projects them on the sine basis
-(:func:`polelocus.ritz.assembly.assemble`); the finite-element assembly and statics scatter
-them at the mesh nodes (:mod:`polelocus.fe.matrices`, :mod:`polelocus.fe.static`). So a
-dropper or a steady arm means the same numbers in both models.
+values per kind. The Ritz-Galerkin assembly projects them on its basis functions, sine or
+enriched, evaluated at their points (:func:`polelocus.ritz.assembly.assemble`); the
+finite-element assembly and statics scatter them at the mesh nodes
+(:mod:`polelocus.fe.matrices`, :mod:`polelocus.fe.static`). So a dropper or a steady arm
+means the same numbers in both models.
 """
 
 from dataclasses import dataclass

@@ -507,6 +507,11 @@ class PoleSettings(Params):
         MAC below which a tracking step is refined (0 < value < 1).
     max_refine : int, default 6
         Bisections of a tracking step at most.
+    basis : {"sine", "enriched"}, default "sine"
+        Ritz functions of each wire: the N sines of E6 (the design paper's method; about
+        1/N convergence near the stiff MW supports and droppers), or the sines plus the
+        wire's point-load tails at every support and dropper (``2N + 2 (n_spans - 1 +
+        n_spans n_droppers)`` unknowns; docs/theory.rst, "Enriched basis").
     """
 
     n_terms: int = param(500, unit="", doc="number N of sine terms per wire (E6)", ge=1)
@@ -522,6 +527,9 @@ class PoleSettings(Params):
                                  gt=0, lt=1)
     max_refine: int = param(6, unit="", doc="bisections of a tracking step at most", ge=0,
                              le=30)
+    basis: str = param("sine", doc="Ritz functions of each wire: the N sines (E6), or the "
+                       "sines plus the wire's point-load tails at the supports and droppers",
+                       choices=("sine", "enriched"))
 
 
 @_frozen

@@ -1,21 +1,25 @@
-"""Ritz-Galerkin matrices of the line in the sine basis (docs/theory.rst: E6, E7).
+"""Ritz-Galerkin matrices of the line (docs/theory.rst: E6, E7, "Enriched basis").
 
-Both wires are expanded on ``phi_n(x) = sin(n pi x / Lt)``, n = 1..N; the unknowns are
-``z = [q; p]`` (MW coefficients, then CW coefficients), 2N in all.
+Both wires are expanded on ``phi_n(x) = sin(n pi x / Lt)``, n = 1..N (``poles.basis =
+"sine"``, the design paper's method); the unknowns are ``z = [q; p]`` (MW coefficients,
+then CW coefficients), 2N in all. With ``poles.basis = "enriched"`` each wire also has one
+extra function per interior support and per dropper (:mod:`polelocus.ritz.basis`):
+``2N + 2 (n_spans - 1 + n_spans n_droppers)`` unknowns, the MW ones first.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from polelocus.errors import PolelocusError
+from polelocus.errors import ParameterError, PolelocusError
 from polelocus.model.elements import line_elements
 from polelocus.model.geometry import dropper_statics
+from polelocus.ritz.basis import BASIS_KINDS, kink_points, ritz_basis, sine_values
 from polelocus.ritz.size import check_pole_size
 
 
 def basis(x, n_terms, length):
-    """Basis functions (E6) at positions ``x`` (m): shape ``(len(x), n_terms)``.
+    """Sine basis functions (E6) at positions ``x`` (m): shape ``(len(x), n_terms)``.
 
     Parameters
     ----------
@@ -29,10 +33,10 @@ def basis(x, n_terms, length):
     Returns
     -------
     ndarray, shape (k, n_terms)
-        ``sin(n pi x / Lt)`` for ``n = 1 .. N`` (dimensionless).
+        ``sin(n pi x / Lt)`` for ``n = 1 .. N`` (dimensionless). The functions of an
+        enriched basis are :meth:`polelocus.ritz.basis.WireBasis.values`.
     """
-    k = np.arange(1, n_terms + 1) * (np.pi / length)
-    return np.sin(np.outer(np.asarray(x, dtype=float), k))
+    return sine_values(x, n_terms, length)
 
 
 def _point_sum(phi, weights):
@@ -42,20 +46,23 @@ def _point_sum(phi, weights):
 
 @dataclass(frozen=True, eq=False)
 class SystemMatrices:
-    """The second-order model ``M zdd + C zd + K z = 0`` (E7) in the sine basis.
+    """The second-order model ``M zdd + C zd + K z = 0`` (E7) in the Ritz basis.
+
+    ``n = 2N`` unknowns in the sine basis, ``n = 2N + e`` in the enriched basis (``e``
+    extra functions, :attr:`ritz_basis`); the MW coefficients come first.
 
     Attributes
     ----------
-    M, K, Cp : ndarray, shape (2N, 2N)
+    M, K, Cp : ndarray, shape (n, n)
         Mass (kg), stiffness (N/m) and proportional damping ``alpha M + beta K`` (N s/m).
-    B : ndarray, shape (2N, D)
-        Damper operator: column d is ``[phi(x_d); -phi(x_d)]``, so that the added damping
-        is ``C_np = B diag(c) B^T`` (``c_l B B^T`` for a periodic layout).
+    B : ndarray, shape (n, D)
+        Damper operator: column d is ``[phi_MW(x_d); -phi_CW(x_d)]``, so that the added
+        damping is ``C_np = B diag(c) B^T`` (``c_l B B^T`` for a periodic layout).
     c : ndarray, shape (D,)
         Damper values in N s/m.
     damper_x : ndarray, shape (D,)
         Global damper positions in m.
-    B_fixed, c_fixed : ndarray, shapes (2N, F) and (F,)
+    B_fixed, c_fixed : ndarray, shapes (n, F) and (F,)
         Other localised viscous elements (MW supports, steady arms); usually empty.
     alpha, beta : float
         Proportional damping coefficients (1/s, s).
@@ -70,6 +77,9 @@ class SystemMatrices:
     statics : str
         Where the dropper lengths came from: ``"string"`` (closed-form statics) or
         ``"given"`` (e.g. a run's finite-element statics).
+    ritz_basis : RitzBasis or None
+        The functions of both wires (:func:`polelocus.ritz.basis.ritz_basis`); None means
+        the sine basis of ``n_terms`` terms.
     """
 
     M: np.ndarray
@@ -87,6 +97,12 @@ class SystemMatrices:
     index: np.ndarray | None = None
     elements: object = None
     statics: str = "string"
+    ritz_basis: object = None
+
+    @property
+    def basis_kind(self):
+        """``"sine"`` or ``"enriched"`` (``poles.basis``)."""
+        return "sine" if self.ritz_basis is None else self.ritz_basis.kind
 
     def damping_operator(self, c=None):
         """All localised dampers as ``(B_all, c_all)``: added ones first, then fixed ones."""
@@ -94,7 +110,7 @@ class SystemMatrices:
         return np.hstack([self.B, self.B_fixed]), np.concatenate([c, self.c_fixed])
 
     def C(self, c=None):
-        """Full damping matrix (E7), N s/m, shape ``(2N, 2N)``; ``c`` overrides the values."""
+        """Full damping matrix (E7), N s/m, shape ``(n, n)``; ``c`` overrides the values."""
         b, cc = self.damping_operator(c)
         return self.Cp + (b * cc) @ b.T
 
@@ -102,9 +118,13 @@ class SystemMatrices:
         """Same line, other dampers at global ``damper_x`` (m) with values ``c`` (N s/m)."""
         if self.index is not None:
             raise PolelocusError("with_dampers on a restricted system: call it on the full system")
-        phi = basis(damper_x, self.n_terms, self.length)
-        return SystemMatrices(**{**self.__dict__, "B": np.vstack([phi.T, -phi.T]),
-                                 "c": np.asarray(c, float), "damper_x": np.asarray(damper_x, float)})
+        if self.ritz_basis is None:
+            phi = basis(damper_x, self.n_terms, self.length)
+            b = np.vstack([phi.T, -phi.T])
+        else:
+            b = self.ritz_basis.damper_columns(damper_x)
+        return SystemMatrices(**{**self.__dict__, "B": b, "c": np.asarray(c, float),
+                                 "damper_x": np.asarray(damper_x, float)})
 
     def restrict(self, index):
         """The system on the coordinates ``index`` of ``z`` only (a decoupled subset)."""
@@ -114,11 +134,13 @@ class SystemMatrices:
                                  "B_fixed": self.B_fixed[index], "index": np.asarray(index)})
 
     def mirror_halves(self, rtol=1e-12, check_mk=True, check_dampers=True):
-        """Index sets of the symmetric and antisymmetric sine terms, if they decouple.
+        """Index sets of the symmetric and antisymmetric basis functions, if they decouple.
 
         The mirror ``x -> Lt - x`` maps ``phi_n`` to ``(-1)^(n+1) phi_n``; when every
         localised element (droppers, supports, dampers) is mirror-symmetric, the odd-n and
-        even-n coefficients of both wires decouple exactly in M, K and C.
+        even-n coefficients of both wires decouple exactly in M, K and C. The extra
+        functions of the enriched basis are mirror-symmetric or antisymmetric pairs
+        (:attr:`polelocus.ritz.basis.WireBasis.parity`) and join their half.
 
         ``check_mk=False`` checks the dampers only (M and K known to decouple);
         ``check_dampers=False`` checks M and K only.
@@ -126,11 +148,18 @@ class SystemMatrices:
         Returns
         -------
         tuple of two ndarrays, or None
-            ``(odd, even)`` indices into ``z`` (each of length N, up to one), or ``None``
-            when the cross-coupling exceeds ``rtol`` of the matrix norm.
+            ``(odd, even)`` indices into ``z`` (the symmetric and the antisymmetric
+            functions, about n/2 each), or ``None`` when the cross-coupling exceeds
+            ``rtol`` of the matrix norm or a function has no parity.
         """
-        n = np.arange(2 * self.n_terms) % self.n_terms + 1
-        odd, even = np.flatnonzero(n % 2 == 1), np.flatnonzero(n % 2 == 0)
+        if self.ritz_basis is None:
+            n = np.arange(2 * self.n_terms) % self.n_terms + 1
+            odd, even = np.flatnonzero(n % 2 == 1), np.flatnonzero(n % 2 == 0)
+        else:
+            parity = self.ritz_basis.parity
+            if np.any(parity == 0):
+                return None
+            odd, even = np.flatnonzero(parity == 1), np.flatnonzero(parity == -1)
         if even.size == 0:
             return None
         for A in (self.M, self.K) if check_mk else ():
@@ -145,7 +174,7 @@ class SystemMatrices:
         return odd, even
 
 
-def assemble(line, dampers, n_terms, dropper_lengths=None):
+def assemble(line, dampers, n_terms, dropper_lengths=None, basis="sine"):
     """Assemble the Ritz-Galerkin matrices of ``line`` with ``dampers`` (E6, E7).
 
     Parameters
@@ -158,23 +187,39 @@ def assemble(line, dampers, n_terms, dropper_lengths=None):
         Dropper lengths in m, one per dropper of a span or of the line (e.g. the FE statics
         of a run); default the closed-form string statics
         (:func:`polelocus.model.geometry.dropper_statics`).
+    basis : {"sine", "enriched"}
+        ``poles.basis``: the N sines of E6 per wire (``2N`` unknowns), or the sines plus
+        each wire's point-load tails at the interior supports and the droppers
+        (``2N + 2 (n_spans - 1 + n_spans n_droppers)``; docs/theory.rst, "Enriched basis").
 
     Returns
     -------
     SystemMatrices
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``basis``, or a wire too stiff in bending for the enriched basis
+        (:func:`polelocus.ritz.basis.wire_basis`).
 
     Notes
     -----
     Distributed terms are diagonal, ``M_ww = rhoA_w Lt/2 I`` and
     ``K_ww = Lt/2 diag(T_w k_n^2 + EI_w k_n^4)``; every localised element of
     :func:`polelocus.model.elements.line_elements` is a rank-1 term ``phi(x) phi(x)^T``
-    (droppers couple the blocks as ``k [[S, -S], [-S, S]]``). The supports at the two line
-    ends coincide with zeros of every ``phi_n`` and have no effect: the line ends are
-    pinned.
+    (droppers couple the blocks as ``k [[S_MM, -S_MC], [-S_CM, S_CC]]``, with each wire's
+    own functions). The supports at the two line ends coincide with zeros of every
+    ``phi_n`` and have no effect: the line ends are pinned. In the enriched basis the extra
+    functions keep ``M_ww = rhoA_w Lt/2 I`` (they are ``L2``-orthonormal and orthogonal to
+    the sines) and add a dense block to ``K_ww``.
     """
-    check_pole_size(n_terms, "fast", line)      # refuse an N the machine cannot hold, first
+    if basis not in BASIS_KINDS:
+        raise ParameterError("poles.basis", f"{basis!r}; allowed: {list(BASIS_KINDS)}")
+    n_extra = 2 * kink_points(line).size if basis == "enriched" else 0
+    # refuse an N the machine cannot hold, first
+    check_pole_size(n_terms, "fast", line, n_extra=n_extra)
     N, Lt = int(n_terms), line.length
-    k = np.arange(1, N + 1) * (np.pi / Lt)
+    rb = ritz_basis(basis, line, N)
     cw, mw = line.contact_wire, line.messenger_wire
     if dropper_lengths is None:
         dropper_lengths = dropper_statics(line)[0] if line.droppers.positions else np.zeros(0)
@@ -182,32 +227,46 @@ def assemble(line, dampers, n_terms, dropper_lengths=None):
     else:
         statics = "given"
     el = line_elements(line, dampers, dropper_lengths)
-    phi_d = basis(el.dropper_x, N, Lt)
-    phi_s = basis(el.support_x, N, Lt)
+    same = rb.mw.n_extra == rb.cw.n_extra == 0     # both wires on the same N sines
+    pm_d, pm_s = rb.mw.values(el.dropper_x), rb.mw.values(el.support_x)
+    pc_d, pc_s = (pm_d, pm_s) if same else (rb.cw.values(el.dropper_x),
+                                            rb.cw.values(el.support_x))
+    nm, nc = rb.mw.size, rb.cw.size
 
-    S_kd = _point_sum(phi_d, el.dropper_stiffness)
-    K = np.zeros((2 * N, 2 * N))
-    M = np.zeros((2 * N, 2 * N))
-    mm, cc = slice(0, N), slice(N, 2 * N)
-    K[mm, mm] = np.diag(Lt / 2 * (mw.tension * k**2 + mw.bending_stiffness * k**4)) + S_kd \
-        + _point_sum(phi_s, el.mw_support_stiffness)
-    K[cc, cc] = np.diag(Lt / 2 * (cw.tension * k**2 + cw.bending_stiffness * k**4)) + S_kd \
-        + _point_sum(phi_s, el.steady_arm_stiffness)
-    K[mm, cc] = K[cc, mm] = -S_kd
-    M[mm, mm] = np.diag(np.full(N, mw.mass_per_length * Lt / 2)) + _point_sum(phi_d, el.mw_mass)
-    M[cc, cc] = np.diag(np.full(N, cw.mass_per_length * Lt / 2)) \
-        + _point_sum(phi_d, el.cw_mass) + _point_sum(phi_s, el.steady_arm_mass)
+    S_kd = _point_sum(pm_d, el.dropper_stiffness)
+    S_kd_cc = S_kd if same else _point_sum(pc_d, el.dropper_stiffness)
+    S_kd_mc = S_kd if same else (pm_d.T * el.dropper_stiffness) @ pc_d
+    K = np.zeros((nm + nc, nm + nc))
+    M = np.zeros((nm + nc, nm + nc))
+    mm, cc = slice(0, nm), slice(nm, nm + nc)
+    K[mm, mm] = _distributed(rb.mw) + S_kd + _point_sum(pm_s, el.mw_support_stiffness)
+    K[cc, cc] = _distributed(rb.cw) + S_kd_cc + _point_sum(pc_s, el.steady_arm_stiffness)
+    K[mm, cc] = -S_kd_mc
+    K[cc, mm] = -S_kd_mc if same else -S_kd_mc.T
+    M[mm, mm] = np.diag(np.full(nm, mw.mass_per_length * Lt / 2)) + _point_sum(pm_d, el.mw_mass)
+    M[cc, cc] = np.diag(np.full(nc, cw.mass_per_length * Lt / 2)) \
+        + _point_sum(pc_d, el.cw_mass) + _point_sum(pc_s, el.steady_arm_mass)
 
     alpha, beta = line.damping.alpha, line.damping.beta
-    phi_l = basis(el.damper_x, N, Lt)
-    zeros = np.zeros_like(phi_s.T)
-    fixed = [(np.vstack([phi_s.T, zeros]), el.mw_support_damping),
-             (np.vstack([zeros, phi_s.T]), el.steady_arm_damping)]
+    B = rb.damper_columns(el.damper_x)
+    fixed = [(np.vstack([pm_s.T, np.zeros((nc, pm_s.shape[0]))]), el.mw_support_damping),
+             (np.vstack([np.zeros((nm, pc_s.shape[0])), pc_s.T]), el.steady_arm_damping)]
     fixed = [(b, c) for b, c in fixed if np.any(c > 0)]
-    B_fixed = np.hstack([b for b, _ in fixed]) if fixed else np.zeros((2 * N, 0))
+    B_fixed = np.hstack([b for b, _ in fixed]) if fixed else np.zeros((nm + nc, 0))
     c_fixed = np.concatenate([c for _, c in fixed]) if fixed else np.zeros(0)
-    return SystemMatrices(M=M, K=K, Cp=alpha * M + beta * K,
-                          B=np.vstack([phi_l.T, -phi_l.T]), c=el.damper_value.copy(),
+    return SystemMatrices(M=M, K=K, Cp=alpha * M + beta * K, B=B, c=el.damper_value.copy(),
                           damper_x=el.damper_x.copy(), B_fixed=B_fixed, c_fixed=c_fixed,
                           alpha=alpha, beta=beta, n_terms=N, length=Lt, elements=el,
-                          statics=statics)
+                          statics=statics, ritz_basis=None if basis == "sine" else rb)
+
+
+def _distributed(wb):
+    """Distributed stiffness of one wire's functions (N/m): the sine diagonal (E6), then
+    the dense block of the extra functions."""
+    if wb.n_extra == 0:
+        return np.diag(wb.stiffness)
+    n = wb.n_terms
+    out = np.zeros((wb.size, wb.size))
+    out[:n, :n] = np.diag(wb.stiffness)
+    out[n:, n:] = wb.stiffness_extra
+    return out

@@ -11,6 +11,10 @@ symmetric positive definite, so this is a symmetric-definite problem):
   the kept modes (residual-flexibility correction). Proportional damping stays diagonal
   in this basis and the dampers add a rank-D term.
 
+"2N" below is the number of unknowns of the model: ``2N + e`` in the enriched basis
+(``poles.basis = "enriched"``, :mod:`polelocus.ritz.basis`); nothing here depends on
+which functions the unknowns belong to.
+
 Every returned pole carries its normwise backward error in the full 2N model,
 ``||(s^2 M + s C + K) v|| / ((|s|^2 ||M|| + |s| ||C|| + ||K||) ||v||)`` (2-norms).
 """
@@ -38,7 +42,8 @@ class PoleSet(Result):
     residual : ndarray, shape (n,)
         Normwise backward error of each eigenpair in the full model.
     vectors : ndarray, shape (2N, n), or None
-        Mode shapes ``[q; p]`` in the sine basis, unit 2-norm (on request).
+        Mode shapes ``[q; p]`` in the Ritz basis (sine or enriched), unit 2-norm (on
+        request).
     method : str
     n_terms : int
     claimed_tolerance : float
@@ -90,7 +95,7 @@ class UndampedModes:
     Attributes
     ----------
     Phi : ndarray, shape (2N, m)
-        Mode shapes ``[q; p]`` in the sine basis, M-orthonormal.
+        Mode shapes ``[q; p]`` in the Ritz basis, M-orthonormal.
     omega2 : ndarray, shape (m,)
         Squared undamped angular frequencies in (rad/s)^2, increasing.
     MPhi : ndarray, shape (2N, m)

@@ -35,7 +35,7 @@ the exact method, the ``4N x 4N`` state matrix with its complex eigenvectors."""
 _GIB = 2.0 ** 30
 
 
-def pole_solve_bytes(n_terms, method="exact", n_points=0, n_dampers=0):
+def pole_solve_bytes(n_terms, method="exact", n_points=0, n_dampers=0, n_extra=0):
     """Estimated peak memory in bytes of the arrays of one pole solve.
 
     Parameters
@@ -50,6 +50,9 @@ def pole_solve_bytes(n_terms, method="exact", n_points=0, n_dampers=0):
     n_dampers : int
         Localised dampers (columns of the ``2N x D`` damper operator and, for the fast
         method, of the Krylov blocks of attachment shapes).
+    n_extra : int
+        Extra functions of an enriched basis (``poles.basis = "enriched"``): the model has
+        ``2N + n_extra`` unknowns.
 
     Returns
     -------
@@ -63,9 +66,9 @@ def pole_solve_bytes(n_terms, method="exact", n_points=0, n_dampers=0):
     """
     if method not in UNITS:
         raise ParameterError("poles.method", f"{method!r}; allowed: {sorted(UNITS)}")
-    n = 2.0 * n_terms
+    n = 2.0 * n_terms + n_extra
     dense = UNITS[method] * 8.0 * n * n
-    points = 3 * 8.0 * n_points * n_terms              # basis rows, weighted copy, product
+    points = 3 * 8.0 * n_points * n / 2                # basis rows, weighted copy, product
     dampers = 8 * 8.0 * n * n_dampers                  # B, its Krylov blocks and products
     return dense + points + dampers
 
@@ -131,7 +134,7 @@ def memory_budget():
     return None if total is None else _fraction() * total
 
 
-def largest_n_terms(budget, method="exact", n_points=0, n_dampers=0):
+def largest_n_terms(budget, method="exact", n_points=0, n_dampers=0, n_extra=0):
     """Largest N whose :func:`pole_solve_bytes` fits in ``budget`` bytes.
 
     Parameters
@@ -143,6 +146,8 @@ def largest_n_terms(budget, method="exact", n_points=0, n_dampers=0):
         Point elements along the line.
     n_dampers : int
         Localised dampers.
+    n_extra : int
+        Extra functions of an enriched basis.
 
     Returns
     -------
@@ -150,18 +155,18 @@ def largest_n_terms(budget, method="exact", n_points=0, n_dampers=0):
         0 when not even N = 1 fits.
     """
     lo, hi = 0, 1
-    while pole_solve_bytes(hi, method, n_points, n_dampers) <= budget:
+    while pole_solve_bytes(hi, method, n_points, n_dampers, n_extra) <= budget:
         lo, hi = hi, 2 * hi
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if pole_solve_bytes(mid, method, n_points, n_dampers) <= budget:
+        if pole_solve_bytes(mid, method, n_points, n_dampers, n_extra) <= budget:
             lo = mid
         else:
             hi = mid
     return lo
 
 
-def check_pole_size(n_terms, method="exact", line=None, field="poles.n_terms"):
+def check_pole_size(n_terms, method="exact", line=None, field="poles.n_terms", n_extra=0):
     """Refuse a pole solve whose memory estimate exceeds the budget, before any allocation.
 
     Parameters
@@ -176,6 +181,8 @@ def check_pole_size(n_terms, method="exact", line=None, field="poles.n_terms"):
         counted; default none.
     field : str
         The field named by the error.
+    n_extra : int
+        Extra functions of an enriched basis (``2N + n_extra`` unknowns).
 
     Returns
     -------
@@ -192,14 +199,16 @@ def check_pole_size(n_terms, method="exact", line=None, field="poles.n_terms"):
     if line is not None:
         n_points = line.n_spans * len(line.droppers.positions) + line.n_spans + 1
         n_dampers = line.n_spans
-    need = pole_solve_bytes(n_terms, method, n_points, n_dampers)
+    need = pole_solve_bytes(n_terms, method, n_points, n_dampers, n_extra)
     budget = memory_budget()
     if budget is None or need <= budget:
         return need
     total = machine_memory()
-    n_max = largest_n_terms(budget, method, n_points, n_dampers)
+    n_max = largest_n_terms(budget, method, n_points, n_dampers, n_extra)
+    extra = f" (and {n_extra} extra functions)" if n_extra else ""
     raise ParameterError(
-        field, f"N = {n_terms} sine terms need about {need / _GIB:.3g} GiB for the pole solve "
+        field, f"N = {n_terms} sine terms{extra} need about {need / _GIB:.3g} GiB for the pole "
+        "solve "
         f"(method {method}: dense 2N x 2N matrices M, K, C_p, their copies and the modes"
         + (", the 4N x 4N state matrix and its complex eigenvectors" if method == "exact"
            else "") + f"); this machine has {total / _GIB:.3g} GiB and one solve may use "

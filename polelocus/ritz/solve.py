@@ -98,10 +98,29 @@ def n_terms_needed(model):
       (5 kN/m) group 8 of a 4-span line needed N = 107 (rule 44; groups 1-7 and 9-10
       needed at most 39).
 
+    **Enriched basis** (``poles.basis = "enriched"``): ``N_needed = n_spans * (K + 1)``.
+    The point-load tails at the supports and droppers carry the near-rigid constraints,
+    so the switch no longer depends on ``D``: the sines need only resolve the ``n_spans K``
+    half-waves of group K. Measured on ``en50318-ac-simple`` against N = 500 (groups 1-9)
+    and N = 700 (groups 8-15), relative error in % of the last frequency of group K::
+
+          N   K=1      2       3       4       5       6       7       8       9
+         20    0.38    1.53    3.42    5.97    8.99   12.0    14.0    13.8    10.3
+         40   3e-9     1.53    3.42    5.97    8.99   12.0    14.0    13.8     9.78
+        100   1e-9    1e-7    3e-6     1.14    8.98   11.9    14.0    13.7     9.77
+        102   1e-9    1e-7    3e-6    2e-5     8.98   11.9    14.0    13.7     9.70
+        198   1e-9    1e-7    2e-6    2e-5    1e-4    7e-4    3e-3    12.2     9.64
+        200   1e-9    1e-7    2e-6    2e-5    1e-4    6e-4    3e-3    0.014    9.64
+        226   1e-9    1e-7    1e-6    2e-5    9e-5    6e-4    2e-3    0.014    0.032
+
+    The switch of group K sits at ``N = n_spans K + 1`` (steps of 2 around 100 and 200);
+    the rule adds one term per span. At ``N = n_spans (K + 1)`` groups 10 to 15 (beyond
+    the ``D + 1`` of the sine rule) are within 0.04-0.31 %.
+
     Parameters
     ----------
     model : Model
-        Its line (spans, droppers per span) and ``poles.n_groups``.
+        Its line (spans, droppers per span), ``poles.n_groups`` and ``poles.basis``.
 
     Returns
     -------
@@ -109,15 +128,24 @@ def n_terms_needed(model):
     """
     line = model.line
     d = len(line.droppers.positions)
+    if model.poles.basis == "enriched":
+        return line.n_spans * (model.poles.n_groups + 1)
     return line.n_spans * (max(d, model.poles.n_groups) + 2)
+
+
+def _rule_text(model):
+    """The rule of :func:`n_terms_needed` for ``model``'s basis, in words."""
+    if model.poles.basis == "enriched":
+        return "n_spans * (groups + 1), enriched basis"
+    return "n_spans * (max(droppers per span, groups) + 2)"
 
 
 def terms_warning(model):
     """The sentence warning that ``model``'s N is too small for its groups, or None.
 
-    Said when ``poles.n_terms`` is below :func:`n_terms_needed`, or when more groups are
-    asked than the rule was measured for (``n_groups > D + 1`` on a line with ``D``
-    droppers per span).
+    Said when ``poles.n_terms`` is below :func:`n_terms_needed`, or (sine basis) when more
+    groups are asked than the rule was measured for (``n_groups > D + 1`` on a line with
+    ``D`` droppers per span).
 
     Parameters
     ----------
@@ -134,9 +162,9 @@ def terms_warning(model):
     if p.n_terms < need:
         parts.append(f"N = {p.n_terms} sine terms per wire is too few for {p.n_groups} "
                      f"group(s) of {line.n_spans} modes: they need N >= {need} "
-                     f"(n_spans * (max(droppers per span, groups) + 2)); below it modes are "
+                     f"({_rule_text(model)}); below it modes are "
                      "missing and the groups and their damping are wrong")
-    if d and p.n_groups > d + 1:
+    if d and p.n_groups > d + 1 and p.basis == "sine":
         parts.append(f"groups above {d + 1} (half-waves shorter than the dropper spacing) "
                      "converge far more slowly than the rule N >= n_spans * (max(droppers "
                      "per span, groups) + 2) covers; check them with polelocus verify "
@@ -184,7 +212,8 @@ def solver_for(model, system, n=None):
     PoleSolver
     """
     p = model.poles
-    check_pole_size(system.n_terms, p.method, model.line)   # exact: the 4N x 4N state too
+    check_pole_size(system.n_terms, p.method, model.line,   # exact: the 4N x 4N state too
+                    n_extra=system.M.shape[0] - 2 * system.n_terms)
     return PoleSolver(system, n or n_wanted(model), model.line.n_spans, method=p.method,
                       extra_modes=p.extra_modes, krylov_blocks=p.krylov_blocks)
 
@@ -201,8 +230,13 @@ def notes_for(model):
     -------
     list of str
     """
-    notes = [f"N = {model.poles.n_terms} sine terms per wire: the series converges slowly "
-             "(about 1/N) near the stiff MW supports; compare results at equal N"]
+    if model.poles.basis == "enriched":
+        notes = [f"N = {model.poles.n_terms} sine terms per wire plus each wire's point-load "
+                 "tails at the supports and droppers (enriched basis); compare results at "
+                 "equal N and basis"]
+    else:
+        notes = [f"N = {model.poles.n_terms} sine terms per wire: the series converges slowly "
+                 "(about 1/N) near the stiff MW supports; compare results at equal N"]
     too_few = terms_warning(model)
     if too_few:
         notes.append(too_few)
@@ -268,7 +302,7 @@ def poles(model, damper=None, vectors=False, dropper_lengths=None):
 def _poles(model, vectors=False, dropper_lengths=None):
     """:func:`poles` of a model with its dampers in place, without the N warning."""
     system = assemble(model.line, model.dampers, model.poles.n_terms,
-                      dropper_lengths=dropper_lengths)
+                      dropper_lengths=dropper_lengths, basis=model.poles.basis)
     return solver_for(model, system).solve(vectors=vectors)
 
 

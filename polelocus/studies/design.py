@@ -74,7 +74,7 @@ class StudyRunner:
         self.computed = 0          # evaluations run by this runner (not found in the store)
         self._reused = set()       # keys found in the store (each counted once)
 
-    def evaluate(self, cases, label="evaluations"):
+    def evaluate(self, cases, label="evaluations", local=False):
         """Records of ``cases`` (in order): from the store, else computed and stored.
 
         Parameters
@@ -82,6 +82,9 @@ class StudyRunner:
         cases : sequence of EvalCase
         label : str
             Progress label.
+        local : bool
+            Run the missing ones in this process (for evaluations that start their own
+            process pool), not on the executor.
 
         Returns
         -------
@@ -100,7 +103,9 @@ class StudyRunner:
         if todo:
             if self.progress:
                 self.progress(label, 0, len(todo))
-            for done, (_, rec) in enumerate(self.executor.as_completed(evaluate, todo), 1):
+            finished = (enumerate(map(evaluate, todo)) if local
+                        else self.executor.as_completed(evaluate, todo))
+            for done, (_, rec) in enumerate(finished, 1):
                 self.store.put(rec["key"], rec["status"], rec["payload"] or {},
                                reason=rec["reason"],
                                wall_time=rec["wall_time"], kind=rec["kind"])

@@ -22,11 +22,11 @@ from polelocus.errors import PolelocusError
 from polelocus.model.params import DamperLayout, Model
 from polelocus.studies.spec import Design, digest
 
-__all__ = ["EvalCase", "transient_case", "poles_case", "curves_case", "evaluate",
-           "pole_metric"]
+__all__ = ["EvalCase", "transient_case", "poles_case", "curves_case", "velocity_case",
+           "model_case", "evaluate", "pole_metric"]
 
 #: Kinds of evaluation held by a study store.
-KINDS = ("transient", "poles", "curves")
+KINDS = ("transient", "poles", "curves", "velocity", "pole_study", "verify")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,6 +50,8 @@ class EvalCase:
     dropper_lengths : tuple of float
         Dropper lengths in m for ``"poles"`` (the line's FE statics); ``()`` for the string
         statics.
+    options : tuple of (str, object)
+        Settings of the kinds that take some (``"pole_study"``: positions and values).
     """
 
     kind: str
@@ -60,6 +62,7 @@ class EvalCase:
     spacing: float
     filter: str
     dropper_lengths: tuple = ()
+    options: tuple = ()
 
 
 def _model_for(study, design, spacing, model=None):
@@ -207,7 +210,77 @@ def _run_poles(case):
     return {"design": case.design.to_dict(), "summary": summary.to_dict()}, None
 
 
-_RUNNERS = {"transient": _run_transient, "poles": _run_poles, "curves": _run_curves}
+def _run_velocity(case):
+    from polelocus.en50318.curves import run_curves
+    from polelocus.fe.transient import simulate
+
+    run = simulate(case.model, case.speed_kmh)
+    vd = run_curves(run, case.model, filter_method=case.filter)["velocity_difference"]
+    q = CURVE_STEP
+    vd = dataclasses.replace(vd, t=vd.t[::q], dz=vd.dz[::q], dz_support=vd.dz_support[::q])
+    return {"design": case.design.to_dict(), "speed_kmh": case.speed_kmh,
+            "velocity": vd.to_dict()}, run.timings["wall"]
+
+
+def _run_pole_study(case):
+    from polelocus.studies.pole_study import pole_study
+
+    opts = dict(case.options)
+    ps = pole_study(case.model, positions=opts["positions"], values=opts["values"],
+                    workers=opts.get("workers"))
+    return {"pole_study": ps.to_dict()}, None
+
+
+def _run_verify(case):
+    from polelocus.studies.verification import verify
+
+    return {"verify": verify(case.model).to_dict()}, None
+
+
+_RUNNERS = {"transient": _run_transient, "poles": _run_poles, "curves": _run_curves,
+            "velocity": _run_velocity, "pole_study": _run_pole_study, "verify": _run_verify}
+
+
+def velocity_case(study, design, speed_kmh):
+    """The CW-MW velocity difference over one span of ``design`` at ``speed_kmh``.
+
+    Parameters
+    ----------
+    study : Study
+    design : Design
+    speed_kmh : float
+
+    Returns
+    -------
+    EvalCase
+        Kind ``"velocity"`` (every ``CURVE_STEP``-th time sample kept).
+    """
+    c = transient_case(study, design, speed_kmh)
+    key = digest({"kind": "velocity", "transient": c.key, "step": CURVE_STEP})
+    return dataclasses.replace(c, kind="velocity", key=key)
+
+
+def model_case(study, kind, **options):
+    """An evaluation of the bare line's pole model: ``"pole_study"`` or ``"verify"``.
+
+    Parameters
+    ----------
+    study : Study
+    kind : {"pole_study", "verify"}
+    **options
+        ``positions`` and ``values`` of a pole study; ``workers`` (not part of the key).
+
+    Returns
+    -------
+    EvalCase
+        Run it in the calling process (``StudyRunner.evaluate(..., local=True)``): a pole
+        study runs its own process pool.
+    """
+    m = study.base_model()
+    keyed = {k: v for k, v in options.items() if k != "workers"}
+    key = _key(kind, m, options=keyed)
+    return EvalCase(kind, key, m, Design(), float("nan"), study.spacing, study.study.filter,
+                    (), tuple(sorted(options.items())))
 
 
 def evaluate(case):

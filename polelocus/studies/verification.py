@@ -176,11 +176,12 @@ def convergence_table(model, damper, n_values, modes_shown=None):
     wanted = max(modes_shown)
     for n in n_values:
         m = model.replace(poles=model.poles.replace(n_terms=int(n)))
-        sys0 = assemble(m.line, DamperLayout(), n)
+        sys0 = assemble(m.line, DamperLayout(), n, basis=m.poles.basis)
         modes = undamped_modes(sys0, wanted)
         solver = solver_for(m, sys0)       # dampers change neither M nor K: one solver
         bare = solver.solve()
-        damped = solver.solve(assemble(m.line, m.with_damper(damper).dampers, n))
+        damped = solver.solve(assemble(m.line, m.with_damper(damper).dampers, n,
+                                       basis=m.poles.basis))
         g1 = (bare.group == 1)
         rows.append({"n_terms": int(n), "modes": list(modes_shown),
                      "freq_hz": [float(np.sqrt(modes.omega2[k - 1]) / (2 * np.pi))
@@ -296,7 +297,7 @@ def fe_ritz_figure(model, n_modes=None):
     The first ``n_modes`` (default ``n_spans``: group 1) undamped frequencies of the
     finite-element line (:func:`polelocus.fe.modes.fe_modes`, elements of
     :data:`FE_ELEMENT_LENGTH` m, droppers taut at their FE static lengths) against those
-    of the sine basis at the model's N (:func:`polelocus.ritz.eigen.undamped_modes`,
+    of the model's Ritz basis at its N (:func:`polelocus.ritz.eigen.undamped_modes`,
     closed-form string statics), both without added dampers. A reported figure, not a
     check: the two models differ by more than discretisation (statics, element
     formulation), and the Ritz side converges slowly in N, so no tolerance is claimed.
@@ -317,9 +318,11 @@ def fe_ritz_figure(model, n_modes=None):
     k = int(n_modes or model.line.n_spans)
     bare = model.replace(dampers=DamperLayout())
     N = bare.poles.n_terms
-    w2 = undamped_modes(assemble(bare.line, DamperLayout(), N), k).omega2
+    w2 = undamped_modes(assemble(bare.line, DamperLayout(), N, basis=bare.poles.basis),
+                        k).omega2
     f_ritz = np.sqrt(w2) / (2 * np.pi)
-    desc = (f"first {k} undamped frequencies: sine basis at N = {N} against the FE line "
+    desc = (f"first {k} undamped frequencies: {bare.poles.basis} basis at N = {N} against the "
+            "FE line "
             f"({FE_ELEMENT_LENGTH:g} m elements), worst abs(f_Ritz - f_FE) / f_FE")
     try:
         fe = fe_modes(bare.replace(simulation=bare.simulation.replace(
@@ -375,7 +378,7 @@ def verify(model, damper=None, qz_terms=None, convergence_terms=None, fe_compari
     m = model.with_damper(damper)
     N = m.poles.n_terms
     n_want = m.poles.n_groups * m.line.n_spans
-    system = assemble(m.line, m.dampers, N)
+    system = assemble(m.line, m.dampers, N, basis=m.poles.basis)
     exact_settings = m.replace(poles=m.poles.replace(method="exact"))
     fast_settings = m.replace(poles=m.poles.replace(method="fast"))
     checks = []
@@ -393,7 +396,8 @@ def verify(model, damper=None, qz_terms=None, convergence_terms=None, fe_compari
                         FAST_TOLERANCE, t_fa))
 
     def qz_check():
-        qsys = system if qz_terms in (None, N) else assemble(m.line, m.dampers, qz_terms)
+        qsys = system if qz_terms in (None, N) else assemble(m.line, m.dampers, qz_terms,
+                                                             basis=m.poles.basis)
         q = qz_poles(qsys)
         ref = exact if qsys is system else solver_for(exact_settings, qsys).solve()
         return _rel_match(ref.s, q[q.imag > 0])
@@ -418,7 +422,7 @@ def verify(model, damper=None, qz_terms=None, convergence_terms=None, fe_compari
                         t_tc))
 
     def prop_check():
-        sys0 = assemble(m.line, DamperLayout(), N)
+        sys0 = assemble(m.line, DamperLayout(), N, basis=m.poles.basis)
         ps = solver_for(exact_settings, sys0).solve()
         w2 = undamped_modes(sys0, n_want).omega2
         g = (sys0.alpha + sys0.beta * w2) / 2

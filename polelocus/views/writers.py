@@ -115,11 +115,11 @@ def write_run(outdir, run, model, stats, curves, pole_summary=None):
     case = f"{model.name} at {v}, dampers {_damper_text(model)}"
     paths += _figures(outdir, "contact_force", plot_contact_forces(
         {f"{v} {k}": fh for k, fh in curves["force"].items()}, section=section,
-        title=f"contact force: {case}"))
+        title=f"contact force: {case}", ranges=model.name == "en50318-ac-simple"))
     paths += _figures(outdir, "moving_std", plot_moving_std(
         curves["moving_std"], section, title=f"one-span moving std: {case}"))
     paths += _figures(outdir, "velocity_difference", plot_velocity_difference(
-        vd, title=f"CW-MW velocity difference, span {run.span_index + 1}: {case}"))
+        vd, title=f"span {run.span_index + 1}: {case}"))
     return paths
 
 
@@ -161,7 +161,7 @@ def write_validation(outdir, validation):
     section = (model.operation.analysis_start, model.operation.analysis_end)
     paths += _figures(outdir, "contact_forces", plot_contact_forces(
         hist, section=section, title=f"EN 50318 AC-Simple: {t.n_passed} of {t.n_checks} "
-        "statistics inside their ranges"))
+        "statistics inside their ranges", ranges=True))
     return paths
 
 

@@ -1,23 +1,24 @@
 """Figures of the finite-element simulator: contact forces, curves, statics, line tests, modes.
 
-matplotlib is imported inside the functions only (through :func:`polelocus.plotting._plt`,
-Agg backend). Each function computes what it draws first (envelopes, normalised shapes,
-span windows), then draws, and returns the figure; save it with
-:func:`polelocus.plotting.save_figure` (PNG + SVG).
+matplotlib is imported inside the functions only (through
+:func:`polelocus.views.figures.loci._plt`, Agg backend). Each function computes what it
+draws first (envelopes, normalised shapes, span windows), then draws, and returns the
+figure; save it with :func:`polelocus.views.figures.loci.save_figure` (PNG + SVG).
 
-Colours follow :mod:`polelocus.plotting`: dark blue for the first or main curve (CW, leading
-pantograph, 0-20 Hz force), light blue for the second (MW, trailing pantograph), light grey
-for the raw force, a diverging map centred on 0 for signed fields.
+Colours follow :mod:`polelocus.views.figures.loci`: dark blue for the first or main
+curve (CW, leading pantograph, 0-20 Hz force), light blue for the second (MW, trailing
+pantograph), light grey for the raw force, orange for the bare line in a comparison, a
+diverging map centred on 0 for signed fields.
 """
 
 import numpy as np
 
 from polelocus.errors import ParameterError
-from polelocus.views.figures.loci import EVEN, ODD, _plt
+from polelocus.views.figures.loci import EVEN, ODD, _plt, _wrap
 
-__all__ = ["plot_contact_forces", "plot_moving_std", "plot_velocity_difference",
-           "plot_static_profile", "plot_line_response", "plot_fe_modes",
-           "plot_pantograph_modes"]
+__all__ = ["plot_contact_forces", "en50318_ranges", "plot_moving_std",
+           "plot_velocity_difference", "plot_static_profile", "plot_line_response",
+           "plot_fe_modes", "plot_pantograph_modes"]
 
 RAW = "0.72"               # raw contact force: light grey
 SECTION = dict(color=EVEN, alpha=0.22, lw=0)
@@ -86,8 +87,76 @@ def _shades(n):
 
 
 # --------------------------------------------------------------------------- transient runs
-def plot_contact_forces(histories, section=None, title=""):
+RANGE_QUANTITIES = ("mean", "max", "min")   # the force statistics drawn as ranges
+RANGE_STYLE = {"mean": "#2ca02c", "max": "#d62728", "min": "#9467bd"}
+BARE = "#e6550d"           # bare line (no dampers), for comparison: orange
+SPEED_TOLERANCE_KMH = 0.5  # a run matches a reference case within this speed
+
+
+def _pantograph_of(caption):
+    """``"leading"`` or ``"trailing"`` when the caption names one, else None."""
+    words = caption.lower().replace("_", " ").split()
+    for p in ("leading", "trailing"):
+        if p in words:
+            return p
+    return None
+
+
+def en50318_ranges(caption, speed_kmh):
+    """The EN 50318 AC-Simple ranges of the force statistics for one contact-force row.
+
+    Parameters
+    ----------
+    caption : str
+        Row caption; the pantograph is the word ``leading`` or ``trailing`` in it
+        (default ``leading`` when neither appears).
+    speed_kmh : float
+        Speed of the run.
+
+    Returns
+    -------
+    dict or None
+        ``{"mean": (low, high), "max": ..., "min": ...}`` in N when the speed is one of
+        the reference speeds (275 or 320 km/h, within 0.5 km/h); None otherwise.
+    """
+    from polelocus.en50318.compliance import load_ranges
+    cases = load_ranges()["cases"]
+    for case in cases.values():
+        if abs(float(case["speed_kmh"]) - float(speed_kmh)) <= SPEED_TOLERANCE_KMH:
+            rows = case[_pantograph_of(caption) or "leading"]
+            return {q: tuple(float(v) for v in rows[q]) for q in RANGE_QUANTITIES}
+    return None
+
+
+def _ranges_for(histories, ranges):
+    """``{caption: {quantity: (low, high)} or None}`` from the ``ranges`` argument."""
+    if ranges is None or ranges is False:
+        return {c: None for c in histories}
+    if ranges is True or ranges == "en50318":
+        return {c: en50318_ranges(c, 3.6 * float(fh.speed)) for c, fh in histories.items()}
+    if isinstance(ranges, dict):
+        out = {}
+        for c in histories:
+            r = ranges.get(c)
+            if r is not None:
+                bad = [q for q in r if q not in RANGE_QUANTITIES]
+                if bad:
+                    raise ParameterError("ranges", f"quantity {bad[0]!r} for {c!r}; allowed: "
+                                         f"{', '.join(RANGE_QUANTITIES)}")
+                r = {q: tuple(float(v) for v in lh) for q, lh in r.items()}
+            out[c] = r
+        return out
+    raise ParameterError("ranges", f"{ranges!r}; allowed: None, True (EN 50318 AC-Simple "
+                         "by speed) or {caption: {quantity: (low, high)}}")
+
+
+def plot_contact_forces(histories, section=None, title="", *, ranges=None, bare=None):
     """Raw and 0-20 Hz contact force against position, one row per history.
+
+    Optionally with the EN 50318 acceptance ranges of the mean, maximum and minimum
+    (shaded over the analysis section, with the mean of the drawn 0-20 Hz force in the
+    section as a dashed line) and the 0-20 Hz force of the bare line (no dampers) for a
+    damped-against-bare comparison. The legend is below the rows.
 
     Parameters
     ----------
@@ -98,6 +167,15 @@ def plot_contact_forces(histories, section=None, title=""):
         Analysis section ``(start, end)`` in m, shaded in every row.
     title : str
         Figure title (the case); a default naming the filter is used when empty.
+    ranges : bool or dict, optional
+        ``True``: the EN 50318 AC-Simple ranges (:func:`en50318_ranges`) of every row
+        whose speed (``ForceHistory.speed``) is a reference speed (275 or 320 km/h), the
+        pantograph read from the caption (``leading``/``trailing``); a row at another
+        speed says that it has no reference. A dict ``{caption: {"mean"|"max"|"min":
+        (low, high)}}`` gives the ranges (N) explicitly. Default None: none drawn.
+    bare : dict, optional
+        ``{caption: ForceHistory}`` of the same cases without dampers; each row whose
+        caption is a key also shows the bare line's 0-20 Hz force.
 
     Returns
     -------
@@ -107,32 +185,76 @@ def plot_contact_forces(histories, section=None, title=""):
     Raises
     ------
     ParameterError
-        No history, or a bad section.
+        No history, a bad section, or bad ranges.
     """
     if not histories:
         raise ParameterError("histories", "empty; give at least one {caption: ForceHistory}")
     section = _section(section)
+    rows = _ranges_for(histories, ranges)
+    bare = {} if bare is None else dict(bare)
     curves = {c: (_envelope(fh.distance, fh.force_raw), _envelope(fh.distance, fh.force_0_20))
               for c, fh in histories.items()}
+    bare_curves = {c: _envelope(bare[c].distance, bare[c].force_0_20)
+                   for c in histories if c in bare}
+    span = section if section is not None else \
+        (min(float(fh.distance[0]) for fh in histories.values()),
+         max(float(fh.distance[-1]) for fh in histories.values()))
+    means = {}
+    for c, fh in histories.items():
+        if rows[c] is not None:
+            m = (fh.distance >= span[0]) & (fh.distance <= span[1])
+            means[c] = float(fh.force_0_20[m].mean()) if m.any() else None
 
     plt = _plt()
     n = len(curves)
-    fig, axes = plt.subplots(n, 1, figsize=(9, 1.2 + 1.9 * n), sharex=True, sharey=True,
-                             constrained_layout=True, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(9, 1.6 + 2.0 * n), sharex=True, sharey=True,
+                             layout="constrained", squeeze=False)
     axes = axes[:, 0]
+    damped = "with dampers, 0-20 Hz" if bare_curves else "0-20 Hz"
     for ax, (caption, (raw, f20)) in zip(axes, curves.items()):
         if section is not None:
             ax.axvspan(*section, **SECTION, label="analysis section")
         ax.axhline(0.0, color="0.3", lw=0.6)
-        ax.plot(*raw, color=RAW, lw=0.5, label="raw")
-        ax.plot(*f20, color=ODD, lw=0.9, label="0-20 Hz")
+        r = rows[caption]
+        if r is not None:
+            for q, (lo, hi) in r.items():
+                col = RANGE_STYLE[q]
+                ax.fill_between(span, lo, hi, facecolor=col, alpha=0.45 if q == "mean" else
+                                0.22, edgecolor=col, lw=0.8, zorder=1.5,
+                                label=f"EN 50318 range of the {q}")
+        ax.plot(*raw, color=RAW, lw=0.5, label="raw, with dampers" if bare_curves else "raw")
+        if caption in bare_curves:
+            ax.plot(*bare_curves[caption], color=BARE, lw=0.8, alpha=0.9,
+                    label="bare line (no dampers), 0-20 Hz")
+        ax.plot(*f20, color=ODD, lw=0.9, label=damped)
+        if means.get(caption) is not None:
+            ax.plot(span, [means[caption]] * 2, color="k", ls="--", lw=0.7,
+                    label="mean of the 0-20 Hz force in the section")
         ax.set_ylabel("contact force [N]")
-        ax.set_title(caption, loc="left", fontsize=9)
+        note = ""
+        if r is None and (ranges is True or ranges == "en50318"):
+            v = 3.6 * float(histories[caption].speed)
+            note = f"  (no EN 50318 reference case at {v:.0f} km/h: 275 or 320 km/h)"
+        ax.set_title(caption + note, loc="left", fontsize=9)
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    handles, labels = [], []
+    for ax in axes:                         # every entry once, in drawing order
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    order = sorted(range(len(labels)), key=lambda i: labels[i].startswith("EN 50318"))
+    fig.legend([handles[i] for i in order], [labels[i] for i in order],
+               loc="outside lower center", ncol=3, fontsize=8)
     axes[-1].set_xlabel("pantograph position along the line [m]")
-    fig.suptitle(title or "contact force: raw and 0-20 Hz (zero-phase low-pass)", fontsize=10)
+    fig.suptitle(_wrap(title or "contact force: raw and 0-20 Hz (zero-phase low-pass)",
+                       8.6, 10), fontsize=10)
     return fig
+
+
+def _is_about(title, *phrases):
+    t = title.lower()
+    return any(p in t for p in phrases)
 
 
 def plot_moving_std(curves, section=None, title="", ax=None):
@@ -146,7 +268,9 @@ def plot_moving_std(curves, section=None, title="", ax=None):
     section : (float, float), optional
         Analysis section in m, shaded.
     title : str
-        The case (model, speed), put before the default title.
+        The case (model, speed, dampers), written under the default title; a title that
+        already says "moving std" replaces the default. Long titles are wrapped to fit
+        the figure.
     ax : matplotlib.axes.Axes, optional
 
     Returns
@@ -165,7 +289,7 @@ def plot_moving_std(curves, section=None, title="", ax=None):
 
     plt = _plt()
     if ax is None:
-        fig, ax = plt.subplots(figsize=(9, 3.6), constrained_layout=True)
+        fig, ax = plt.subplots(figsize=(9, 3.8), layout="constrained")
     fig = ax.figure
     if section is not None:
         ax.axvspan(*section, **SECTION, label="analysis section")
@@ -176,8 +300,14 @@ def plot_moving_std(curves, section=None, title="", ax=None):
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    head = f"{title}: " if title else ""
-    ax.set_title(f"{head}one-span moving standard deviation of the contact force", fontsize=10)
+    default = "one-span moving standard deviation of the 0-20 Hz contact force"
+    if not title:
+        text = default
+    elif _is_about(title, "moving std", "moving standard deviation"):
+        text = title
+    else:
+        text = f"{default}\n{title}"
+    ax.set_title(_wrap(text, 0.86 * fig.get_figwidth(), 10), fontsize=10)
     return fig
 
 
@@ -189,7 +319,9 @@ def plot_velocity_difference(vd, title="", max_rows=1500):
     ----------
     vd : VelocityDifference
     title : str
-        The case (model, speed), put before the default title.
+        The case (model, speed, dampers), written above the span and the largest value;
+        a default names the quantity when the title does not mention "velocity". Long
+        titles are wrapped to fit the figure.
     max_rows : int
         Most time rows in the contour; longer records are reduced block-wise keeping the
         signed extreme of each block and node, so peaks are not smoothed away. The time
@@ -198,7 +330,8 @@ def plot_velocity_difference(vd, title="", max_rows=1500):
     Returns
     -------
     matplotlib.figure.Figure
-        Three axes: contour, its colorbar, time history.
+        Three axes: contour, its colorbar (``CW - MW vertical velocity [m/s]``), time
+        history.
     """
     tc, dz = _extreme_rows(np.asarray(vd.t, float), np.asarray(vd.dz, float), int(max_rows))
     vmax = max(vd.max_abs, 1e-12)
@@ -207,8 +340,8 @@ def plot_velocity_difference(vd, title="", max_rows=1500):
     a, b = vd.span
 
     plt = _plt()
-    fig, (ax, axh) = plt.subplots(2, 1, figsize=(8, 7.5), height_ratios=[3, 1.3],
-                                  constrained_layout=True)
+    fig, (ax, axh) = plt.subplots(2, 1, figsize=(8, 7.8), height_ratios=[3, 1.3],
+                                  layout="constrained")
     if dz.shape[1] >= 2 and dz.shape[0] >= 2:
         cs = ax.contourf(vd.x_in_span, tc, dz, levels=levels, cmap="RdBu_r", extend="neither")
         cs.set_rasterized(True)          # SVG: one image, not thousands of polygons
@@ -216,16 +349,21 @@ def plot_velocity_difference(vd, title="", max_rows=1500):
         cs = ax.pcolormesh(np.atleast_1d(vd.x_in_span), tc, dz, cmap="RdBu_r",
                            vmin=-vmax, vmax=vmax, shading="nearest")
     cb = fig.colorbar(cs, ax=ax, pad=0.02)
-    cb.set_label("dz = v_CW - v_MW [m/s]")
+    cb.set_label("CW - MW vertical velocity [m/s]")
     ax.set_xlabel(f"position in span from the support at {a:g} m [m]")
     ax.set_ylabel("time [s]")
-    head = f"{title}: " if title else ""
-    ax.set_title(f"{head}CW - MW vertical velocity, span {a:g}-{b:g} m "
-                 f"(max |dz| = {vd.max_abs:.3g} m/s)", fontsize=10)
+    what = f"span {a:g}-{b:g} m, largest |v_CW - v_MW| = {vd.max_abs:.3g} m/s"
+    if not title:
+        text = f"CW - MW vertical velocity, {what}"
+    elif _is_about(title, "velocity"):
+        text = f"{title}\n{what}"
+    else:
+        text = f"CW - MW vertical velocity: {title}\n{what}"
+    ax.set_title(_wrap(text, 0.8 * fig.get_figwidth(), 10), fontsize=10)
     axh.axhline(0.0, color="0.3", lw=0.6)
     axh.plot(th, hist, color=ODD, lw=0.7)
     axh.set_xlabel("time [s]")
-    axh.set_ylabel("dz [m/s]")
+    axh.set_ylabel("CW - MW velocity [m/s]")
     axh.set_xlim(vd.t[0], vd.t[-1])
     axh.grid(alpha=0.3)
     axh.set_title(f"at the support x = {vd.support_x:g} m", loc="left", fontsize=9)

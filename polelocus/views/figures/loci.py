@@ -1,7 +1,29 @@
-"""Figures of pole loci. matplotlib is imported here only (Agg backend, no display)."""
+"""Figures of pole loci. matplotlib is imported here only (Agg backend, no display).
 
+Two figures of a :class:`~polelocus.loci.tracking.Locus`:
 
-ODD, EVEN = "#1f4e9c", "#8fb3e8"   # odd groups dark blue, even groups light blue
+* :func:`plot_locus_parameter`: damping ``Gamma = -Re s`` (1/s), damping ratio ``zeta``
+  (%) and damped frequency ``f = Im s / 2 pi`` (Hz) against the swept quantity, one colour
+  per mode group: the group mean as a line, the spread of its poles (min to max) as a
+  band. A line of 25 spans has 25 poles per group; drawn one by one they hide each other.
+  For a position sweep the dropper positions and the supports are marked: the damping is
+  flat where the damper sits between droppers.
+* :func:`plot_locus_complex`: the locus in the complex plane (``Re s`` in 1/s, ``f`` in
+  Hz), the start and end of each branch marked, arrows in the sweep direction, and the
+  turning points (``Gamma`` largest inside the sweep, then falling back) marked and
+  magnified in an inset.
+"""
+
+import textwrap
+
+import numpy as np
+
+ODD, EVEN = "#1f4e9c", "#8fb3e8"   # dark and light blue: first and second curve elsewhere
+TURN = "#d62728"                    # turning points: red
+MARK = "0.1"                        # start and end markers: near black
+DROPPER = dict(color="0.35", ls=":", lw=0.9)
+SUPPORT = dict(color="0.2", ls="--", lw=0.9)
+SWEEP_SYMBOLS = {"position": "x_l", "value": "c_l"}
 
 
 def _plt():
@@ -11,8 +33,24 @@ def _plt():
     return plt
 
 
-def _shade(group):
-    return ODD if group % 2 else EVEN
+def _group_colours(groups):
+    """``{group: colour}``: distinct colours in group order (tab10, then a ramp beyond)."""
+    from matplotlib import colormaps
+    gs = sorted(int(g) for g in groups)
+    if len(gs) <= 10:
+        cmap = colormaps["tab10"]
+        return {g: cmap(i) for i, g in enumerate(gs)}
+    cmap = colormaps["viridis"]
+    return {g: cmap(v) for g, v in zip(gs, np.linspace(0.0, 0.92, len(gs)))}
+
+
+def _wrap(text, width_in, fontsize):
+    """``text`` wrapped (per line) to fit ``width_in`` inches at ``fontsize`` points.
+
+    DejaVu Sans averages about 0.55 em per character; 0.6 em is used to stay inside.
+    """
+    n = max(20, int(72.0 * width_in / (0.6 * fontsize)))
+    return "\n".join(textwrap.fill(line, n) for line in text.split("\n"))
 
 
 def _xlabel(locus):
@@ -20,110 +58,397 @@ def _xlabel(locus):
     return f"{names.get(locus.parameter, locus.parameter)} [{locus.unit}]"
 
 
-def plot_locus_parameter(locus, axes=None):
-    """Re and Im of every tracked pole against the swept quantity.
+def _symbol(locus):
+    return SWEEP_SYMBOLS.get(locus.parameter, locus.parameter.rsplit(".", 1)[-1])
 
-    Odd and even mode groups in two shades. Returns the figure.
+
+def _at(locus, v):
+    """``"c_l = 50 N s/m"``: the swept quantity at value ``v``."""
+    unit = f" {locus.unit}" if locus.unit else ""
+    return f"{_symbol(locus)} = {v:g}{unit}"
+
+
+def _fixed_damper(locus):
+    """What a damper sweep held fixed, e.g. ``"c_l = 50 N s/m"``; empty if unknown."""
+    d = locus.meta.get("damper") or {}
+    if locus.parameter == "position" and d.get("value_N_s_per_m") is not None:
+        return f"c_l = {d['value_N_s_per_m']:g} N s/m"
+    if locus.parameter == "value" and d.get("position_m") is not None:
+        return f"x_l = {d['position_m']:g} m"
+    return ""
+
+
+def _span_geometry(locus, droppers, span_length, model):
+    """Dropper positions and span length (m) for the position figure, or ``(None, None)``.
+
+    Explicit arguments win; then ``model.line``; then the locus metadata keys
+    ``"dropper_positions_m"`` and ``"span_length_m"`` when a sweep records them.
+    """
+    meta = locus.meta
+    if droppers is None and model is not None:
+        droppers = model.line.droppers.positions
+    if span_length is None and model is not None:
+        span_length = model.line.span_length
+    if droppers is None:
+        droppers = meta.get("dropper_positions_m")
+    if span_length is None:
+        span_length = meta.get("span_length_m")
+    if droppers is not None:
+        droppers = np.atleast_1d(np.asarray(droppers, float))
+    return droppers, (None if span_length is None else float(span_length))
+
+
+def _group_stats(y, group, g):
+    sel = y[:, group == g]
+    return sel.min(axis=1), sel.mean(axis=1), sel.max(axis=1)
+
+
+def plot_locus_parameter(locus, axes=None, *, droppers=None, span_length=None, model=None,
+                         groups=None):
+    """Damping, damping ratio and frequency of each mode group against the swept quantity.
+
+    Each mode group is drawn in its own colour as the mean over its poles (line) and the
+    range from its smallest to its largest value (band), so a 25-span line with 8 groups
+    gives 8 lines per panel instead of 200. The panels are: ``Gamma = -Re s`` in 1/s
+    (the decay rate), ``zeta = -Re s / |s|`` in % and the damped frequency
+    ``f = Im s / 2 pi`` in Hz. For a position sweep the dropper positions (dotted) and
+    the supports (dashed) are marked when known. The title names the model, N and what
+    the sweep held fixed (``c_l = 50 N s/m`` for a position sweep).
 
     Parameters
     ----------
     locus : Locus
         The tracked poles (1/s) against the swept values (in ``locus.unit``).
-    axes : sequence of two matplotlib.axes.Axes, optional
-        Axes for Re s (1/s) and Im s (rad/s), sharing the swept quantity; default a new
-        figure.
+    axes : sequence of two or three matplotlib.axes.Axes, optional
+        Axes sharing the swept quantity: ``(Gamma, f)`` or ``(Gamma, zeta, f)``; default
+        a new figure with three.
+    droppers : sequence of float, optional
+        Dropper positions in m from the span's first support (position sweep only).
+        Default: from ``model``, else from ``locus.meta["dropper_positions_m"]`` if
+        recorded, else none drawn.
+    span_length : float, optional
+        Span length in m: the supports at 0 and ``span_length`` are marked (position
+        sweep only). Default: from ``model``, else ``locus.meta["span_length_m"]``.
+    model : Model, optional
+        The model of the sweep; gives ``droppers`` and ``span_length``.
+    groups : sequence of int, optional
+        Mode groups drawn (1-based, as in ``locus.group``); default all.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     plt = _plt()
-    if axes is None:
-        fig, axes = plt.subplots(2, 1, figsize=(8, 7.5), sharex=True, constrained_layout=True)
+    own = axes is None
+    if own:
+        fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True, layout="constrained")
     fig = axes[0].figure
-    for b in range(locus.poles.shape[1]):
-        col = _shade(int(locus.group[b]))
-        axes[0].plot(locus.values, locus.poles[:, b].real, color=col, lw=0.7)
-        axes[1].plot(locus.values, locus.poles[:, b].imag, color=col, lw=0.7)
-    axes[0].set_ylabel("Re s [1/s]")
-    axes[1].set_ylabel("Im s [rad/s]")
-    axes[1].set_xlabel(_xlabel(locus))
-    for ax in axes:
+    if len(axes) == 3:
+        ax_g, ax_z, ax_f = axes
+    else:
+        (ax_g, ax_f), ax_z = axes, None
+    present = sorted({int(g) for g in locus.group})
+    drawn = present if groups is None else [g for g in present if g in {int(x) for x in groups}]
+    colours = _group_colours(present)
+    x = locus.values
+    gamma = locus.gamma
+    zeta = 100.0 * locus.zeta
+    freq = locus.poles.imag / (2 * np.pi)
+    for g in drawn:
+        c = colours[g]
+        n = int(np.count_nonzero(locus.group == g))
+        lo_f, _, hi_f = _group_stats(freq, locus.group, g)
+        label = f"group {g}: {lo_f.min():.2f}-{hi_f.max():.2f} Hz, {n} pole{'s' * (n > 1)}"
+        for ax, y in ((ax_g, gamma), (ax_z, zeta), (ax_f, freq)):
+            if ax is None:
+                continue
+            lo, mean, hi = _group_stats(y, locus.group, g)
+            if n > 1:                      # light fill, outline in the group's colour
+                ax.fill_between(x, lo, hi, facecolor=(*c[:3], 0.07),
+                                edgecolor=(*c[:3], 0.55), lw=0.6)
+            ax.plot(x, mean, color=c, lw=1.4, label=label if ax is ax_g else "_nolegend_")
+    ax_g.set_ylabel(r"damping $\Gamma = -\mathrm{Re}\,s$ [1/s]")
+    stable = bool(np.all(gamma >= 0))     # an unstable pole (Gamma < 0) stays in view
+    if stable:
+        ax_g.set_ylim(bottom=0)
+    if ax_z is not None:
+        ax_z.set_ylabel(r"damping ratio $\zeta$ [%]")
+        if stable:
+            ax_z.set_ylim(bottom=0)
+    ax_f.set_ylabel(r"frequency $f = \mathrm{Im}\,s\,/\,2\pi$ [Hz]")
+    ax_f.set_xlabel(_xlabel(locus))
+    used = [a for a in (ax_g, ax_z, ax_f) if a is not None]
+    pad = 0.012 * (x[-1] - x[0])          # supports at the ends stay visible
+    for ax in used:
         ax.grid(alpha=0.3)
-    axes[0].plot([], [], color=ODD, label="odd groups")
-    axes[0].plot([], [], color=EVEN, label="even groups")
-    axes[0].legend(loc="best", fontsize=8)
+        ax.set_xlim(x[0] - pad, x[-1] + pad)
+
+    if locus.parameter == "position":
+        xd, L = _span_geometry(locus, droppers, span_length, model)
+        supports = [0.0] + ([L] if L is not None else [])
+        for ax in used:
+            for i, d in enumerate(() if xd is None else xd):
+                ax.axvline(d, **DROPPER, label="droppers" if (ax is ax_g and i == 0)
+                           else "_nolegend_")
+            for i, s in enumerate(supports if (xd is not None or L is not None) else ()):
+                ax.axvline(s, **SUPPORT, label="supports" if (ax is ax_g and i == 0)
+                           else "_nolegend_")
+
     m = locus.meta
-    axes[0].set_title(f"{m.get('model', '')}: poles of groups 1-{int(locus.group.max())}, "
-                      f"N = {m.get('n_terms')}", fontsize=10)
+    what = (f"{m.get('model', '')}: poles of {len(present)} mode group"
+            f"{'s' * (len(present) > 1)} ({locus.poles.shape[1]} poles), N = {m.get('n_terms')}")
+    fixed = _fixed_damper(locus)
+    if fixed:
+        what += f", damper {fixed} in every span"
+    if groups is not None:
+        what += f"; groups {drawn} drawn"
+    handles, labels = ax_g.get_legend_handles_labels()
+    head = "line: group mean, band: min to max"
+    if own:
+        fig.suptitle(_wrap(what, 8.6, 10), fontsize=10)
+        fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=8,
+                   title=head, title_fontsize=8)
+    else:
+        ax_g.set_title(what, fontsize=10)
+        ax_g.legend(handles, labels, loc="best", fontsize=7, title=head, title_fontsize=7)
     return fig
 
 
 def _inset_window(locus):
+    """Window ``(re0, re1, f0, f1)`` (1/s, Hz) around the group whose poles turn back most
+    strongly, and the turning points; ``(None, [])`` when no pole turns back."""
     tp = locus.turning_points()
     if not tp:
         return None, []
-    # the group whose branches turn back most strongly
     best = max(tp, key=lambda d: d["gamma_max"] - d["gamma_end"])
     branches = [d["branch"] for d in tp if d["group"] == best["group"]]
     pts = locus.poles[:, branches]
-    re, im = pts.real.ravel(), pts.imag.ravel()
+    re, f = pts.real.ravel(), pts.imag.ravel() / (2 * np.pi)
     pad_re = 0.08 * (re.max() - re.min() + 1e-12)
-    pad_im = 0.08 * (im.max() - im.min() + 1e-12)
-    return (re.min() - pad_re, re.max() + pad_re, im.min() - pad_im, im.max() + pad_im), tp
+    pad_f = 0.08 * (f.max() - f.min() + 1e-12)
+    # more room on the left: a turning point is the leftmost point of its arc, and its
+    # swept value is written to its left
+    return (re.min() - 5 * pad_re, re.max() + pad_re, f.min() - pad_f, f.max() + pad_f), tp
 
 
-def plot_locus_complex(locus, ax=None):
-    """The locus in the complex plane, with a magnified inset where poles turn back.
+INSET_SLOTS = {"lower left": (0.05, 0.05), "upper left": (0.05, 0.55),
+               "lower right": (0.55, 0.05), "upper right": (0.55, 0.55),
+               "centre left": (0.05, 0.30), "centre right": (0.55, 0.30)}
+INSET_SIZE = 0.40
 
-    Start of each branch marked with a dot, end with a cross. When no pole turns back in
-    the swept range the figure says so. Returns the figure.
+
+def _inset_slot(ax, re, f, window):
+    """The slot of :data:`INSET_SLOTS` covering the fewest plotted points and not the
+    magnified window itself; returns ``[x0, y0, w, h]`` in axes fraction."""
+    to_axes = ax.transData + ax.transAxes.inverted()
+    pts = to_axes.transform(np.column_stack([re.ravel(), f.ravel()]))
+    win = to_axes.transform([[window[0], window[2]], [window[1], window[3]]])
+    best, best_n = None, None
+    for x0, y0 in INSET_SLOTS.values():
+        x1, y1 = x0 + INSET_SIZE, y0 + INSET_SIZE
+        inside = ((pts[:, 0] > x0 - 0.02) & (pts[:, 0] < x1 + 0.02)
+                  & (pts[:, 1] > y0 - 0.02) & (pts[:, 1] < y1 + 0.02))
+        overlaps_window = not (win[1, 0] < x0 or win[0, 0] > x1 or win[1, 1] < y0
+                               or win[0, 1] > y1)
+        n = int(inside.sum()) + (10 ** 9 if overlaps_window else 0)
+        if best_n is None or n < best_n:
+            best, best_n = (x0, y0), n
+    return [best[0], best[1], INSET_SIZE, INSET_SIZE]
+
+
+LEGEND_CORNERS = {"upper left": (0.0, 0.72), "upper right": (0.5, 0.72),
+                  "lower left": (0.0, 0.0), "lower right": (0.5, 0.0)}
+
+
+def _legend_corner(ax, re, f, boxes):
+    """The corner of ``ax`` (a legend ``loc``) covering the fewest plotted points and none
+    of ``boxes`` (``[x0, y0, w, h]`` in axes fraction: the inset)."""
+    to_axes = ax.transData + ax.transAxes.inverted()
+    pts = to_axes.transform(np.column_stack([re.ravel(), f.ravel()]))
+    best, best_n = "best", None
+    for loc, (x0, y0) in LEGEND_CORNERS.items():
+        x1, y1 = x0 + 0.5, y0 + 0.28
+        n = int(((pts[:, 0] > x0) & (pts[:, 0] < x1) & (pts[:, 1] > y0)
+                 & (pts[:, 1] < y1)).sum())
+        for b in boxes:
+            if not (b[0] + b[2] <= x0 or b[0] >= x1 or b[1] + b[3] <= y0
+                                      or b[1] >= y1):
+                n += 10 ** 9
+        if best_n is None or n < best_n:
+            best, best_n = loc, n
+    return best
+
+
+def _arrow_at_half(a, re, f, colour):
+    """An arrowhead halfway along the path ``(re, f)``, pointing in the sweep direction."""
+    to_px = a.transData
+    px = to_px.transform(np.column_stack([re, f]))
+    seg = np.hypot(*np.diff(px, axis=0).T)
+    total = seg.sum()
+    if not np.isfinite(total) or total < 20.0:        # too short to carry an arrow
+        return
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    i = int(np.clip(np.searchsorted(cum, 0.5 * total), 1, re.size - 1))
+    a.annotate("", xy=(re[i], f[i]), xytext=(re[i - 1], f[i - 1]),
+               arrowprops=dict(arrowstyle="-|>", color=colour, lw=1.0, mutation_scale=15,
+                               shrinkA=0, shrinkB=0), annotation_clip=True)
+
+
+def plot_locus_complex(locus, ax=None, *, inset=True):
+    """The locus in the complex plane, with a magnified view where poles turn back.
+
+    Horizontal axis ``Re s`` in 1/s (more damping to the left), vertical axis the damped
+    frequency ``f = Im s / 2 pi`` in Hz. One colour per mode group (as in
+    :func:`plot_locus_parameter`), named at the right edge. The start of every branch is
+    a white dot, its end a cross; an arrow on the longest branch of each group points in
+    the sweep direction; a turning point (where ``Gamma = -Re s`` is largest inside the
+    sweep and the pole turns back towards the axis) is a red diamond. The legend names
+    the first and the last swept value. When no pole turns back in the swept range the
+    title says so. Returns the figure.
 
     Parameters
     ----------
     locus : Locus
         The tracked poles, 1/s.
     ax : matplotlib.axes.Axes, optional
-        Axes to draw in (Re s in 1/s against Im s in rad/s); default a new figure.
+        Axes to draw in; the magnified view is then an inset in its emptiest corner.
+        Default: a new figure with the magnified view as a panel beside the locus, so it
+        hides no branch, and the legend below.
+    inset : bool
+        Draw the magnified view of the group whose poles turn back most strongly (when
+        any pole turns back).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     plt = _plt()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 6.5), constrained_layout=True)
-    fig = ax.figure
-
-    def draw(a, lw=0.7):
-        for b in range(locus.poles.shape[1]):
-            p = locus.poles[:, b]
-            col = _shade(int(locus.group[b]))
-            a.plot(p.real, p.imag, color=col, lw=lw)
-            a.plot(p.real[0], p.imag[0], "o", color=col, ms=2)
-            a.plot(p.real[-1], p.imag[-1], "x", color=col, ms=3)
-
-    draw(ax)
-    ax.set_xlabel("Re s [1/s]")
-    ax.set_ylabel("Im s [rad/s]")
-    ax.grid(alpha=0.3)
+    own = ax is None
     window, tp = _inset_window(locus)
-    span = f"{locus.values[0]:g} to {locus.values[-1]:g} {locus.unit}"
+    zoom = inset and window is not None
+    slot = None                            # the inset's place in the caller's axes
+    if own:
+        if zoom:
+            fig, (ax, ins) = plt.subplots(1, 2, figsize=(13, 7.5), width_ratios=[2.3, 1],
+                                          layout="constrained")
+        else:
+            fig, ax = plt.subplots(figsize=(9.5, 7.5), layout="constrained")
+    fig = ax.figure
+    re = locus.poles.real
+    f = locus.poles.imag / (2 * np.pi)
+    present = sorted({int(g) for g in locus.group})
+    colours = _group_colours(present)
+    steps = {float(v): i for i, v in enumerate(locus.values)}
+    tp_xy = np.array([(re[steps[d["value"]], d["branch"]], f[steps[d["value"]], d["branch"]])
+                      for d in tp]).reshape(-1, 2)
+    n_tp = len(tp)
+
+    def draw(a, lw=0.7, ms=1.0):
+        for b in range(re.shape[1]):
+            a.plot(re[:, b], f[:, b], color=colours[int(locus.group[b])], lw=lw, zorder=2)
+        hs = a.plot(re[0], f[0], "o", ls="none", mfc="white", mec=MARK, mew=0.7,
+                    ms=3.5 * ms, zorder=4, label=f"start, {_at(locus, locus.values[0])}")
+        he = a.plot(re[-1], f[-1], "x", ls="none", color=MARK, mew=0.8, ms=4.0 * ms,
+                    zorder=4, label=f"end, {_at(locus, locus.values[-1])}")
+        ht = []
+        if n_tp:
+            ht = a.plot(tp_xy[:, 0], tp_xy[:, 1], "D", ls="none", mfc=TURN, mec="k",
+                        mew=0.5, ms=4.5 * ms, zorder=5,
+                        label=rf"turning point: $\Gamma$ largest, then the pole turns back "
+                              f"({n_tp} pole{'s' * (n_tp > 1)})")
+        return hs + he + ht
+
+    handles = draw(ax)
+    ax.set_xlabel(r"$\mathrm{Re}\,s = -\Gamma$ [1/s]")
+    ax.set_ylabel(r"damped frequency $f = \mathrm{Im}\,s\,/\,2\pi$ [Hz]")
+    ax.grid(alpha=0.3)
+    ax.autoscale_view()
+    ax.set_xlim(ax.get_xlim())             # freeze the limits: the slots and arrows use them
+    ax.set_ylim(ax.get_ylim())
+    for g in present:                      # sweep direction: the longest branch per group
+        bs = np.flatnonzero(locus.group == g)
+        length = np.abs(np.diff(locus.poles[:, bs], axis=0)).sum(axis=0)
+        b = bs[int(np.argmax(length))]
+        _arrow_at_half(ax, re[:, b], f[:, b], colours[g])
+    from matplotlib.lines import Line2D
+    handles.insert(2, Line2D([], [], ls="none", marker=r"$\rightarrow$", ms=11, color=MARK,
+                             label=f"direction of increasing {_symbol(locus)}"))
+    _label_groups(ax, f, locus.group, present, colours)
+
+    span = f"{_symbol(locus)} = {locus.values[0]:g} to {locus.values[-1]:g} {locus.unit}"
+    fixed = _fixed_damper(locus)
+    head = (f"{locus.meta.get('model', '')}: pole locus over {span}"
+            + (f", damper at {fixed} in every span" if fixed else ""))
+    groups = sorted({d["group"] for d in tp})
     if window is None:
-        ax.set_title(f"locus over {_xlabel(locus)} {span}: no pole turns back in this range",
-                     fontsize=9)
+        note = "no pole turns back in this range"
     else:
-        ins = ax.inset_axes([0.06, 0.06, 0.4, 0.4])   # lower left: empty in a damper locus
-        draw(ins, lw=1.0)
+        note = (f"{n_tp} pole{'s' * (n_tp > 1)} turn{'s' * (n_tp == 1)} back (group"
+                f"{'s' * (len(groups) > 1)} {', '.join(map(str, groups))})")
+    if zoom:                               # the magnified window stays inside the locus
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        window = (max(window[0], x0), min(window[1], x1), max(window[2], y0),
+                  min(window[3], y1))
+        if not own:
+            slot = _inset_slot(ax, re, f, window)
+            ins = ax.inset_axes(slot)
+            ins.set_facecolor("white")
+        draw(ins, lw=1.0, ms=1.4)
         ins.set_xlim(window[0], window[1])
         ins.set_ylim(window[2], window[3])
-        ins.tick_params(labelsize=7)
         ins.grid(alpha=0.3)
         ax.indicate_inset_zoom(ins, edgecolor="0.3")
-        groups = sorted({d["group"] for d in tp})
-        ax.set_title(f"locus over {_xlabel(locus)} {span}: {len(tp)} poles turn back "
-                     f"(groups {groups}); inset magnified", fontsize=9)
+        _label_turning_points(ins, locus, tp, tp_xy, window)
+        best = max(tp, key=lambda d: d["gamma_max"] - d["gamma_end"])["group"]
+        if own:
+            ins.set_xlabel(r"$\mathrm{Re}\,s$ [1/s]")
+            ins.set_ylabel("f [Hz]")
+            ins.set_title(f"magnified: group {best}, where its poles turn back", fontsize=9)
+        else:
+            ins.tick_params(labelsize=7)
+        note += f"; magnified: group {best}"
+    title = f"{head}\n{note}"
+    if own:
+        fig.suptitle(_wrap(title, fig.get_figwidth() - 0.4, 10), fontsize=10)
+        fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=8)
+    else:
+        ax.set_title(title, fontsize=9)
+        corner = _legend_corner(ax, re, f, [slot] if slot else [])
+        ax.legend(handles=handles, loc=corner, fontsize=7)
     return fig
+
+
+def _label_groups(ax, f, group, present, colours):
+    """``group g`` at the right edge of ``ax``, at each group's mean frequency (labels
+    closer than a line height to the previous one are left out)."""
+    lo, hi = ax.get_ylim()
+    last = None
+    for g in sorted(present, key=lambda g: f[:, group == g].mean()):
+        y = float(f[:, group == g].mean())
+        if not lo <= y <= hi:
+            continue
+        frac = (y - lo) / (hi - lo)
+        if last is not None and frac - last < 0.035:
+            continue
+        ax.annotate(f"group {g}", xy=(1.01, y), xycoords=("axes fraction", "data"),
+                    fontsize=7, color=colours[g], va="center", ha="left",
+                    annotation_clip=False)
+        last = frac
+
+
+def _label_turning_points(ins, locus, tp, tp_xy, window):
+    """The swept value at each turning point inside the inset (at most six)."""
+    inside = [(d, xy) for d, xy in zip(tp, tp_xy)
+              if window[0] <= xy[0] <= window[1] and window[2] <= xy[1] <= window[3]]
+    if len(inside) > 6:
+        return
+    for d, (xr, yf) in inside:
+        # left of the marker (a turning point is the leftmost point of its arc), unless
+        # the marker is close to the left edge
+        left = (xr - window[0]) > 0.3 * (window[1] - window[0])
+        ins.annotate(_at(locus, d["value"]), (xr, yf), xytext=(-6 if left else 6, 0),
+                     textcoords="offset points", ha="right" if left else "left",
+                     va="center", fontsize=7, color=TURN)
 
 
 def save_figure(fig, stem):
