@@ -125,6 +125,8 @@ def test_study_command_writes_report(tmp_path):
     assert main(["study", "en50318-ac-simple", *SMALL, "--positions", "5", "--steps", "3",
                  "--workers", "1", "--no-dynamics", "--quiet", "--date", "2026-12-12",
                  "-o", str(tmp_path)]) == 0
-    text = (tmp_path / "report.md").read_text()
-    assert "2026-12-12" in text and "Position sweep" in text and "Value sweep" in text
-    assert (tmp_path / "pole_study.json").exists()
+    html = (tmp_path / "report.html").read_text()
+    assert "2026-12-12" in html and "position sweep" in html.lower()
+    # no transients: the design sections are listed as not run, not filled in
+    assert "Not run" in html and (tmp_path / "report.pdf").stat().st_size > 10_000
+    assert (tmp_path / "study.sqlite").exists()

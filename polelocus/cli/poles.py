@@ -1,4 +1,4 @@
-"""Pole commands: model, poles, locus, verify, study (registered by :func:`register`).
+"""Pole commands: model, poles, locus, verify (registered by :func:`register`).
 
 Each command parses, loads the model, calls the library and hands the results to
 :mod:`polelocus.views`; no numerics here.
@@ -6,10 +6,9 @@ Each command parses, loads the model, calls the library and hands the results to
 
 import os
 
-from polelocus.cli.common import (add_damper, add_filter, add_json, add_model, add_output,
-                                  add_pole_options, add_quiet, add_workers, labelled_bars,
-                                  load, number, positive, progress_bar, sweep_steps,
-                                  positive_int, value_range, iso_date)
+from polelocus.cli.common import (add_damper, add_json, add_model, add_output, add_pole_options,
+                                  add_quiet, add_workers, load, number, positive_int,
+                                  progress_bar, value_range)
 from polelocus.errors import ParameterError
 from polelocus.views.files import write_json, write_text
 
@@ -24,6 +23,13 @@ def _cmd_model(args):
         return 0
     if args.model is None:
         raise ParameterError("MODEL", "missing; give a preset or a TOML file, or --list")
+    study = _study_file(args.model)
+    if study is not None:
+        if args.toml:
+            raise ParameterError("--toml", f"{args.model} is a study file; --toml writes "
+                                 "model files only (give the model or preset it names)")
+        _print_study(study, source)
+        return 0
     model = load(args)
     if args.toml:
         write_text(args.toml, dumps_model(model))
@@ -34,6 +40,38 @@ def _cmd_model(args):
         src = source(path, value)
         print(f"  {path:42s} {value!s:>28} {unit:8s} {doc}" + (f"  [{src}]" if src else ""))
     return 0
+
+
+def _study_file(spec):
+    """The study in ``spec`` when it is a TOML file with study tables, else None."""
+    import tomllib
+    from polelocus.studies.spec import STUDY_TABLES, load_study
+    if not os.path.isfile(spec):
+        return None
+    try:
+        with open(spec, "rb") as fh:
+            data = tomllib.loads(fh.read().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return None                       # the model loader says what is wrong
+    if not any(k in data for k in STUDY_TABLES) and not isinstance(data.get("model"), str):
+        return None
+    return load_study(spec)
+
+
+def _print_study(study, source):
+    from polelocus.model.schema import describe
+    print(f"study {study.study.name} on model {study.model.name}")
+    for path, value, unit, doc in describe(study.model):
+        src = source(path, value)
+        print(f"  {path:42s} {value!s:>28} {unit:8s} {doc}" + (f"  [{src}]" if src else ""))
+    for table in ("study", "design", "objectives", "algorithm", "execution", "sweep"):
+        for path, value, unit, doc in describe(getattr(study, table), f"{table}."):
+            print(f"  {path:42s} {value!s:>28} {unit:8s} {doc}")
+    print(f"  {'(resolved) speeds':42s} {study.speeds!s:>28} {'km/h':8s} speeds of the search "
+          "and grid")
+    print(f"  {'(resolved) spacing':42s} {study.spacing!s:>28} {'m':8s} pantograph spacing")
+    print(f"  {'(resolved) designs':42s} {len(study.design.offsets) * len(study.design.values)!s:>28}"
+          f" {'':8s} offsets x values of the design space")
 
 
 def _cmd_poles(args):
@@ -103,33 +141,6 @@ def _cmd_verify(args):
     return 0 if rep.passed else 1
 
 
-def _cmd_study(args):
-    from polelocus._version import __version__
-    from polelocus.studies.pole_study import pole_study
-    from polelocus.views.text import compliance_markdown, pole_study_markdown
-    from polelocus.views.writers import write_pole_study, write_report
-    model = load(args)
-    if args.date is None:
-        import datetime
-        args.date = datetime.date.today().isoformat()
-    study = pole_study(model, positions=args.positions, values=args.steps,
-                       c_position=args.damper_value, c_max=args.max_value,
-                       workers=args.workers, progress=labelled_bars("locus", args.quiet))
-    summary, _ = write_pole_study(study, args.output)
-    print(pole_study_markdown(summary))
-    validation = None
-    if not args.no_dynamics:
-        from polelocus.en50318.validation import validate_en50318
-        from polelocus.views.writers import write_validation
-        validation = validate_en50318(model, filter_method=args.filter,
-                                      progress=labelled_bars("EN 50318", args.quiet))
-        write_validation(os.path.join(args.output, "en50318"), validation)
-        print(compliance_markdown(validation.table))
-    path = write_report(args.output, summary, validation, version=__version__, date=args.date)
-    print(f"wrote {path} and the data and figures under {args.output}")
-    return 0
-
-
 EXAMPLES = {
     "model": "examples:\n  polelocus model --list\n  polelocus model en50318-ac-simple\n"
              "  polelocus model en50318-ac-simple --toml my-line.toml",
@@ -143,9 +154,6 @@ EXAMPLES = {
              "--values 18e3:24e3:13 --damper 55,50 -o reports/tension",
     "verify": "examples:\n  polelocus verify en50318-ac-simple -o reports/verify\n"
               "  polelocus verify my-line.toml --damper 55,50 --qz-terms 200",
-    "study": "examples:\n  polelocus study en50318-ac-simple -o reports/study\n"
-             "  polelocus study en50318-ac-simple --no-dynamics --date 2026-12-15 -o "
-             "reports/poles",
 }
 
 
@@ -212,28 +220,3 @@ def register(sub):
     add_json(sp)
     add_output(sp, required=False)
     sp.set_defaults(func=_cmd_verify)
-
-    sp = sub.add_parser("study", help="default study: pole sweeps and EN 50318 validation",
-                        description="The default study: a position sweep and a value sweep "
-                        "of the poles, then the EN 50318 AC-Simple validation, summed up in "
-                        "report.md.", epilog=EXAMPLES["study"])
-    add_model(sp)
-    add_pole_options(sp)
-    sp.add_argument("--positions", type=sweep_steps, default=111, metavar="N",
-                    help="steps of the position sweep over the span")
-    sp.add_argument("--steps", type=sweep_steps, default=101, metavar="N",
-                    help="steps of the value sweep")
-    sp.add_argument("--damper-value", type=positive, default=50.0, metavar="C_L",
-                    help="damper value of the position sweep [N s/m]")
-    sp.add_argument("--max-value", type=positive, default=100.0, metavar="C_L",
-                    help="largest damper value of the value sweep (dampers at the supports) "
-                         "[N s/m]")
-    add_workers(sp)
-    sp.add_argument("--no-dynamics", action="store_true",
-                    help="poles only (skip the EN 50318 validation runs)")
-    add_filter(sp)
-    sp.add_argument("--date", type=iso_date, metavar="YYYY-MM-DD",
-                    help="date printed in the report (default: today)")
-    add_quiet(sp)
-    add_output(sp)
-    sp.set_defaults(func=_cmd_study)

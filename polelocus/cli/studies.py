@@ -8,8 +8,10 @@ finishes; running a command again reuses what is stored and resumes an interrupt
 
 import json
 import os
+import sys
 
-from polelocus.cli.common import add_filter, add_quiet, add_workers, labelled_bars
+from polelocus.cli.common import (add_filter, add_pole_options, add_quiet, add_workers, iso_date, labelled_bars,
+                                  sweep_steps)
 from polelocus.errors import ParameterError
 
 STUDY_FILE = "study.json"
@@ -25,6 +27,15 @@ def _load(args):
         changes["scheduler"] = args.scheduler
     if changes:
         study = study.replace(execution=study.execution.replace(**changes))
+    pole = {k: getattr(args, a) for k, a in (("n_terms", "terms"), ("n_groups", "groups"),
+                                             ("method", "method"))
+            if getattr(args, a, None) is not None}
+    if pole:
+        try:
+            model = study.model.replace(poles=study.model.poles.replace(**pole))
+        except ParameterError as err:
+            raise err.under("poles") from None
+        study = study.replace(model=model)
     if getattr(args, "filter", None) is not None:
         study = study.replace(study=study.study.replace(filter=args.filter))
     if getattr(args, "quick", False):
@@ -108,6 +119,82 @@ def _cmd_sweep(args):
     return 0
 
 
+REPORT_SETTINGS = "report_settings.json"
+
+
+def _render(args, runner, settings, outdir):
+    """Gather the report's inputs through the store and render report.html / report.pdf."""
+    from polelocus.studies.report_inputs import gather
+    from polelocus.views.report.render import render_report
+    from polelocus.views.files import write_text
+    from polelocus.views.studies import design_markdown
+    inputs = gather(runner, date=args.date, quick=settings["quick"],
+                    run_design=settings["dynamics"], poles_steps=settings.get("poles_steps"),
+                    workers=getattr(args, "workers", None))
+    out = render_report(outdir, study=inputs.study, provenance=inputs.provenance,
+                        design=inputs.design, poles=inputs.poles,
+                        verification=inputs.verification, compliance=inputs.compliance,
+                        velocity=inputs.velocity, templates=args.templates)
+    if inputs.design is not None:
+        ds = inputs.design
+        write_text(os.path.join(outdir, "design_study.md"),
+                   design_markdown(ds.results, ds.recommended_by_speed(),
+                                   ds.screening_map() or None, ds.sweep))
+    for line in inputs.not_run:
+        print(f"not run: {line}")
+    if out.get("pdf_error"):
+        print(f"polelocus: warning: no PDF: {out['pdf_error']}".splitlines()[0],
+              file=sys.stderr)
+    print(f"wrote {out['html']}" + (f" and {out['pdf']}" if out.get("pdf") else ""))
+    return out
+
+
+def _today(args):
+    if getattr(args, "date", None) is None:
+        import datetime
+        args.date = datetime.date.today().isoformat()
+
+
+def _cmd_study(args):
+    from polelocus.views.files import write_json
+    _today(args)
+    args.quick = not args.full
+    study = _load(args)
+    runner = _runner(args, study)
+    settings = {"quick": not args.full, "dynamics": not args.no_dynamics,
+                "poles_steps": [args.positions, args.steps] if args.positions or args.steps
+                else None}
+    write_json(os.path.join(args.output, REPORT_SETTINGS), settings)
+    try:
+        _render(args, runner, settings, args.output)
+    finally:
+        runner.close()
+    return 0
+
+
+def _cmd_report(args):
+    from polelocus.studies.spec import Study
+    _today(args)
+    spec = os.path.join(args.dir, STUDY_FILE)
+    if not os.path.isfile(spec):
+        raise ParameterError("DIR", f"{args.dir!r} holds no study ({STUDY_FILE} missing); "
+                             "allowed: a folder written by polelocus study, optimise or grid")
+    with open(spec, encoding="utf-8") as fh:
+        study = Study.from_dict(json.load(fh))
+    settings = {"quick": False, "dynamics": True, "poles_steps": None}
+    path = os.path.join(args.dir, REPORT_SETTINGS)
+    if os.path.isfile(path):
+        with open(path, encoding="utf-8") as fh:
+            settings.update(json.load(fh))
+    from polelocus.studies.design import StudyRunner
+    runner = StudyRunner(study, args.dir, progress=labelled_bars("", args.quiet, unit="run"))
+    try:
+        _render(args, runner, settings, args.output or args.dir)
+    finally:
+        runner.close()
+    return 0
+
+
 def status(folder):
     """Done, failed and to-do counts of a study folder.
 
@@ -177,10 +264,23 @@ EXAMPLES = {
             "  polelocus grid en50318-ac-simple --quick -o reports/quick",
     "sweep": "examples:\n  polelocus sweep my-study.toml -o reports/design",
     "status": "examples:\n  polelocus status reports/design",
+    "study": "examples:\n  polelocus study en50318-ac-simple -o reports/study\n"
+             "  polelocus study en50318-ac-simple --full -o reports/study-full\n"
+             "  polelocus study my-study.toml --date 2026-12-15 -o reports/mine",
+    "report": "examples:\n  polelocus report reports/study\n"
+              "  polelocus report reports/study --templates my-templates -o reports/custom",
 }
 
 
-def _add_study(sp):
+def _add_report_options(sp):
+    sp.add_argument("--date", type=iso_date, metavar="YYYY-MM-DD",
+                    help="date printed in the report (default: today)")
+    sp.add_argument("--templates", metavar="DIR",
+                    help="folder of report templates overriding the built-in ones (any "
+                         "single file: report.html.j2, report.css, ...)")
+
+
+def _add_study(sp, quick=True):
     sp.add_argument("study", metavar="STUDY",
                     help="a study file (a model file with study tables), a model file or a "
                          "preset (its default study)")
@@ -191,9 +291,11 @@ def _add_study(sp):
     sp.add_argument("--scheduler", metavar="ADDRESS",
                     help="run the evaluations on a Dask distributed cluster, e.g. "
                          "tcp://127.0.0.1:8786 (needs pip install 'polelocus[dask]')")
-    sp.add_argument("--quick", action="store_true",
-                    help="coarse design space (offsets every 5 m, values every 130 N s/m), "
-                         "a small search (population 8, 3 generations) and 3 sweep speeds")
+    if quick:
+        sp.add_argument("--quick", action="store_true",
+                        help="coarse design space (offsets every 5 m, values every 130 N "
+                             "s/m), a small search (population 8, 3 generations) and 3 "
+                             "sweep speeds")
     add_filter(sp)
     sp.set_defaults(filter=None)
     add_quiet(sp)
@@ -229,6 +331,39 @@ def register(sub):
                         epilog=EXAMPLES["sweep"])
     _add_study(sp)
     sp.set_defaults(func=_cmd_sweep)
+
+    sp = sub.add_parser("study", help="the whole study and its HTML/PDF design report",
+                        description="The whole damper design study of a line and its report: "
+                        "the pole study, the numerical verification, the EN 50318 compliance "
+                        "of the bare line, the design grid and NSGA-II search at each speed, "
+                        "the speed and spacing sweep, then report.html and report.pdf in DIR. "
+                        "The quick setting is the default (a few minutes); --full runs the "
+                        "paper-size study (21 x 14 designs, about 25 minutes on 2 cores).",
+                        epilog=EXAMPLES["study"])
+    _add_study(sp, quick=False)
+    add_pole_options(sp)
+    sp.add_argument("--full", action="store_true",
+                    help="the paper-size study: the whole design space and the full search")
+    sp.add_argument("--no-dynamics", action="store_true",
+                    help="poles and verification only (no transients: no design study, no "
+                         "EN 50318 compliance)")
+    sp.add_argument("--positions", type=sweep_steps, metavar="N",
+                    help="steps of the pole position sweep (default 111, quick 23)")
+    sp.add_argument("--steps", type=sweep_steps, metavar="N",
+                    help="steps of the pole value sweep (default 101, quick 21)")
+    _add_report_options(sp)
+    sp.set_defaults(func=_cmd_study)
+
+    sp = sub.add_parser("report", help="render the HTML/PDF report of a study folder",
+                        description="Render report.html and report.pdf from the stored "
+                        "results of a study folder, running first whatever is missing "
+                        "(nothing is computed twice).", epilog=EXAMPLES["report"])
+    sp.add_argument("dir", metavar="DIR", help="a study folder")
+    sp.add_argument("-o", "--output", metavar="OUT",
+                    help="folder of the report (default: DIR)")
+    _add_report_options(sp)
+    add_quiet(sp)
+    sp.set_defaults(func=_cmd_report)
 
     sp = sub.add_parser("status", help="done, failed and to-do evaluations of a study folder",
                         description="Count the stored evaluations of a study folder: done, "

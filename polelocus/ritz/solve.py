@@ -299,10 +299,15 @@ def poles(model, damper=None, vectors=False, dropper_lengths=None):
     return _poles(model, vectors, dropper_lengths)
 
 
-def _poles(model, vectors=False, dropper_lengths=None):
-    """:func:`poles` of a model with its dampers in place, without the N warning."""
+def _poles(model, vectors=False, dropper_lengths=None, solver=None):
+    """:func:`poles` of a model with its dampers in place, without the N warning.
+
+    ``solver``: a :class:`PoleSolver` of the same line (same M and K), whose undamped
+    modes are reused."""
     system = assemble(model.line, model.dampers, model.poles.n_terms,
                       dropper_lengths=dropper_lengths, basis=model.poles.basis)
+    if solver is not None:
+        return solver.solve(system, vectors=vectors)
     return solver_for(model, system).solve(vectors=vectors)
 
 
@@ -342,7 +347,7 @@ class PoleSummary(Result):
     notes: tuple[str, ...] = ()
 
 
-def pole_summary(model, dropper_lengths=None, bare=None):
+def pole_summary(model, dropper_lengths=None, bare=None, solver=None):
     """Per-group damping of ``model``'s damper layout and what it adds to the bare line.
 
     Parameters
@@ -354,6 +359,9 @@ def pole_summary(model, dropper_lengths=None, bare=None):
     bare : PoleSet, optional
         The poles of the same line without added dampers at the same dropper lengths
         (computed when not given; a study passes them once for all its designs).
+    solver : PoleSolver, optional
+        A solver of the same line without added dampers (:func:`solver_for`), whose
+        undamped modes are reused (a study keeps one per worker); default a new one.
 
     Returns
     -------
@@ -365,7 +373,7 @@ def pole_summary(model, dropper_lengths=None, bare=None):
         When N is below :func:`n_terms_needed` (see :func:`poles`), once.
     """
     warn_if_too_few_terms(model)                  # once, not for each of the two solves
-    ps = _poles(model, dropper_lengths=dropper_lengths)
+    ps = _poles(model, dropper_lengths=dropper_lengths, solver=solver)
     if bare is None:
         bare = _poles(model.replace(dampers=type(model.dampers)()),
                       dropper_lengths=dropper_lengths)

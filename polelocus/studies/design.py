@@ -241,8 +241,8 @@ def _check_before_work(study, speeds, spacings=None, models=None):
     """Refuse a case the simulator would refuse, before any evaluation runs."""
     from polelocus.fe.checks import check_operation
 
-    for m in models or [study.model]:
-        for s in spacings or [study.spacing]:
+    for m in [study.model] if models is None else models:
+        for s in [study.spacing] if spacings is None else spacings:
             base = m.replace(operation=m.operation.replace(spacing=float(s)))
             for v in speeds:
                 check_operation(base, float(v))

@@ -155,15 +155,20 @@ CURVE_STEP = 4
 _BARE_CACHE = {}
 
 
-def _bare_poles(model, lengths):
-    """Poles of the line without added dampers, kept per worker (one line per study)."""
-    from polelocus.ritz.solve import poles
+def _bare_line(model, lengths):
+    """Poles and solver of the line without added dampers, kept per worker (one line per
+    study): every design reuses the bare poles and the undamped modes of the solver."""
+    from polelocus.ritz.assembly import assemble
+    from polelocus.ritz.solve import solver_for
 
     bare = model.replace(dampers=DamperLayout())
     k = _key("bare", bare, dropper_lengths=list(lengths))
     if k not in _BARE_CACHE:
         _BARE_CACHE.clear()
-        _BARE_CACHE[k] = poles(bare, dropper_lengths=list(lengths) or None)
+        system = assemble(bare.line, bare.dampers, bare.poles.n_terms,
+                          dropper_lengths=list(lengths) or None, basis=bare.poles.basis)
+        solver = solver_for(bare, system)
+        _BARE_CACHE[k] = (solver.solve(), solver)
     return _BARE_CACHE[k]
 
 
@@ -205,8 +210,8 @@ def _run_poles(case):
     from polelocus.ritz.solve import pole_summary
 
     lengths = list(case.dropper_lengths) or None
-    summary = pole_summary(case.model, dropper_lengths=lengths,
-                           bare=_bare_poles(case.model, case.dropper_lengths))
+    bare, solver = _bare_line(case.model, case.dropper_lengths)
+    summary = pole_summary(case.model, dropper_lengths=lengths, bare=bare, solver=solver)
     return {"design": case.design.to_dict(), "summary": summary.to_dict()}, None
 
 

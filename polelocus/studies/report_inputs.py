@@ -1,0 +1,143 @@
+"""Everything the design report shows, gathered through the study store.
+
+:func:`gather` runs whatever is missing (the design study, the pole study, the numerical
+verification, the velocity difference of the recommended design) through the study
+folder's store, so a report re-rendered from a finished study computes nothing, and reads
+the EN 50318 compliance of the bare line from the stored reference runs (the same runs the
+design study's delta_sigma is taken against).
+"""
+
+import dataclasses
+
+from polelocus.en50318.statistics import ContactStatistics
+from polelocus.studies.design import design_study, row_design
+from polelocus.studies.evaluate import model_case, transient_case, velocity_case
+from polelocus.studies.spec import Design, fingerprint
+
+__all__ = ["ReportInputs", "gather", "POLE_STEPS"]
+
+#: Steps (positions, values) of the report's pole study: full and quick setting.
+POLE_STEPS = {"full": (111, 101), "quick": (23, 21)}
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ReportInputs:
+    """The inputs of :func:`polelocus.views.report.render.render_report`.
+
+    Attributes
+    ----------
+    study : Study
+    provenance : dict
+        ``{"version", "input_hash", "date"}``.
+    design : DesignStudy or None
+    poles : PoleStudy or None
+    verification : VerifyReport or None
+    compliance : ComplianceTable or None
+        EN 50318 AC-Simple checks of the line without added dampers (None when the study's
+        speeds are not the reference speeds of the ranges).
+    velocity : VelocityDifference or None
+        Of the recommended design at the first speed.
+    not_run : tuple of str
+    """
+
+    study: object
+    provenance: dict
+    design: object = None
+    poles: object = None
+    verification: object = None
+    compliance: object = None
+    velocity: object = None
+    not_run: tuple = ()
+
+
+def _compliance(runner):
+    from polelocus.en50318.compliance import compliance_table, load_ranges
+
+    study = runner.study
+    ranges = load_ranges()
+    speeds = [float(v) for v in study.speeds]
+    recs = runner.evaluate([transient_case(study, Design(), v) for v in speeds], "references")
+    stats = {}
+    for v, r in zip(speeds, recs):
+        if r["status"] != "done":
+            return None, f"EN 50318 compliance: the bare line failed at {v:g} km/h ({r['reason']})"
+        stats[v] = {lab: ContactStatistics.from_dict(s)
+                    for lab, s in r["payload"]["statistics"].items()}
+    try:
+        return compliance_table(stats, ranges=ranges), None
+    except Exception as err:                # speeds without reference ranges, ...
+        return None, f"EN 50318 compliance: {err}"
+
+
+def gather(runner, *, date, quick=False, run_design=True, run_poles=True, run_verify=True,
+           poles_steps=None, workers=None):
+    """Run or read back every input of the design report of ``runner.study``.
+
+    Parameters
+    ----------
+    runner : StudyRunner
+    date : str
+        Date printed in the report (passed in by the caller).
+    quick : bool
+        The quick setting of the pole study (:data:`POLE_STEPS`).
+    run_design, run_poles, run_verify : bool
+        Which parts to run; a part not run is listed in ``not_run``.
+    poles_steps : tuple of int, optional
+        Steps (positions, values) of the pole study; default :data:`POLE_STEPS`, and
+        either may be None for its default.
+    workers : int, optional
+        Worker processes of the pole study.
+
+    Returns
+    -------
+    ReportInputs
+    """
+    from polelocus._version import __version__
+    from polelocus.en50318.curves import VelocityDifference
+    from polelocus.studies.pole_study import PoleStudy
+    from polelocus.studies.verification import VerifyReport
+
+    study = runner.study
+    not_run = []
+    design = velocity = None
+    if run_design:
+        design = design_study(runner)
+        not_run += list(design.not_run)
+        r = int(design.recommended[0])
+        v = float(design.results.speeds[0])
+        rec = runner.evaluate([velocity_case(study, row_design(design.results, r), v)],
+                              "velocity difference")[0]
+        if rec["status"] == "done":
+            velocity = VelocityDifference.from_dict(rec["payload"]["velocity"])
+        else:
+            not_run.append(f"velocity difference: the run failed ({rec['reason']})")
+    else:
+        not_run.append("design study: not asked for")
+    poles = verification = None
+    if run_poles:
+        pos, val = POLE_STEPS["quick" if quick else "full"]
+        if poles_steps is not None:
+            pos, val = (d if g is None else int(g) for g, d in zip(poles_steps, (pos, val)))
+        rec = runner.evaluate([model_case(study, "pole_study", positions=pos, values=val,
+                                          workers=workers)], "pole study", local=True)[0]
+        if rec["status"] == "done":
+            poles = PoleStudy.from_dict(rec["payload"]["pole_study"])
+        else:
+            not_run.append(f"poles: the pole study failed ({rec['reason']})")
+    else:
+        not_run.append("poles: not asked for")
+    if run_verify:
+        rec = runner.evaluate([model_case(study, "verify")], "verification", local=True)[0]
+        if rec["status"] == "done":
+            verification = VerifyReport.from_dict(rec["payload"]["verify"])
+        else:
+            not_run.append(f"numerical verification: failed ({rec['reason']})")
+    else:
+        not_run.append("numerical verification: not asked for")
+    compliance, why = _compliance(runner)
+    if why:
+        not_run.append(why)
+    provenance = {"version": __version__, "input_hash": fingerprint(study), "date": date}
+    return ReportInputs(study=study, provenance=provenance, design=design, poles=poles,
+                        verification=verification, compliance=compliance, velocity=velocity,
+                        not_run=tuple(not_run))

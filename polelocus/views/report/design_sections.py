@@ -1,0 +1,401 @@
+"""Sections of the report drawn from a design study: the decision, the optimisation, the
+best / worst / reference histories, the speed and spacing sweep, the pole-metric screening.
+
+Builders as in :mod:`polelocus.views.report.sections`: numbered figures and tables and
+plain strings for the templates. Figures come from :mod:`polelocus.views.figures.study`.
+"""
+
+import math
+
+import numpy as np
+
+from polelocus.views.report.svg import figure_svg
+from polelocus.views.report.tables import (STAT_TEXT, STAT_UNIT, cell, fixed, num, signed,
+                                           speed_text, stat_value, status_text)
+
+__all__ = ["decision_section", "optimisation_section", "histories_section",
+           "sweep_section", "screening_section", "position_in_span", "speed_ranges"]
+
+
+def position_in_span(offset, span_length):
+    """Damper position x_l in the span of an offset ``d`` from the support.
+
+    Parameters
+    ----------
+    offset : float
+        ``d`` in m: from the span's first support when ``d >= 0``, before its second
+        support when ``d < 0``.
+    span_length : float
+        m.
+
+    Returns
+    -------
+    float
+        x_l in m, from the span's first support.
+    """
+    return offset if offset >= 0 else span_length + offset
+
+
+def speed_ranges(speed):
+    """The EN 50318 AC-Simple acceptance ranges at one speed.
+
+    Parameters
+    ----------
+    speed : float
+        km/h.
+
+    Returns
+    -------
+    dict or None
+        ``{pantograph: {statistic: (low, high)}}`` in the statistics' units; None when the
+        speed is not one of the reference cases.
+    """
+    from polelocus.en50318.compliance import load_ranges
+
+    for case in load_ranges()["cases"].values():
+        if math.isclose(float(case["speed_kmh"]), float(speed)):
+            return {p: {q: tuple(float(b) for b in lim) for q, lim in case[p].items()}
+                    for p in ("leading", "trailing")}
+    return None
+
+
+def _stat_cell(v, lim):
+    if lim is None or not np.isfinite(v):
+        return cell(stat_value(v), "num")
+    return cell(stat_value(v), "num " + ("pass" if lim[0] <= v <= lim[1] else "fail"))
+
+
+def _design_cell(label):
+    """A design label, kept on one line when it is short (a periodic design)."""
+    return cell(label, "nowrap" if len(label) <= 40 else "")
+
+
+# ----------------------------------------------------------------------------- decision
+def decision_section(nb, study, design, costs):
+    """The recommended design per speed, what it gains and costs, bare against damped on
+    every EN 50318 statistic, and the damping it adds to each mode group.
+
+    Parameters
+    ----------
+    nb : Numbering
+    study : Study
+    design : DesignStudy
+    costs : callable
+        ``costs(results, row) -> list of str``
+        (:func:`polelocus.views.report.findings.costs`).
+
+    Returns
+    -------
+    dict
+        ``{"recommended", "cases", "damping", "rule"}``: the table of recommended designs,
+        per speed ``{"speed", "design", "costs", "table", "ranged"}``, and the added-damping
+        table (None without pole summaries).
+    """
+    from polelocus.views.report.findings import RESOLUTION, WORSE
+
+    res = design.results
+    L = study.model.line.span_length
+    names = list(res.stat_names)
+    what = STAT_TEXT.get(res.statistic, res.statistic)
+    rows = []
+    for i, v in enumerate(res.speeds):
+        r = int(design.recommended[i])
+        ref = res.reference_sigma[i]
+        row = [cell(speed_text(v), "nowrap"), cell(f"{res.offset[r]:+g}", "num"),
+               cell(f"{position_in_span(res.offset[r], L):g}", "num"),
+               cell(f"{res.value[r]:g}", "num")]
+        for p in range(len(res.labels)):
+            row += [cell(f"{fixed(ref[p])} to {fixed(res.sigma[r, p])}", "num"),
+                    cell(signed(res.delta[r, p]),
+                         "num " + ("pass" if res.delta[r, p] <= 0 else "fail"))]
+        rows.append(row)
+    head = ["speed", "offset d [m]", "x_l in span [m]", "value c [N s/m]"]
+    for lab in res.labels:
+        head += [f"sigma {lab}: bare to damped [N]", f"delta_sigma {lab} [%]"]
+    rec = nb.table("recommended", "The recommended damper design at each speed (one damper "
+                   "per span, the same in every span) and its expected change of the "
+                   f"{what} ({res.statistic}) of each pantograph.", head, rows)
+    cases = []
+    for i, v in enumerate(res.speeds):
+        r = int(design.recommended[i])
+        lim = speed_ranges(v)
+        srows = []
+        for k, q in enumerate(names):
+            line = [cell(q)] + ([] if lim is not None else
+                                [cell(STAT_TEXT.get(q, q), "small")])
+            line.append(cell(STAT_UNIT.get(q, ""), "nowrap"))
+            for p, lab in enumerate(res.labels):
+                b, d = res.reference_stats[i, p, k], res.stats[r, p, k]
+                pl = None if lim is None else lim[lab].get(q)
+                change = WORSE.get(q, 0) * (d - b)
+                tone = ("fail" if change > RESOLUTION else "pass" if change < -RESOLUTION
+                        else "")
+                line += [_stat_cell(b, pl), _stat_cell(d, pl),
+                         cell(signed(d - b, 2), f"num {tone}".strip())]
+                if lim is not None:
+                    line.append(cell("-" if pl is None else f"{pl[0]:g} to {pl[1]:g}", "num"))
+            srows.append(line)
+        # with the ranges there is no room for the meaning (the glossary and the
+        # compliance section have it)
+        head = ["statistic", "unit"] if lim is not None else ["statistic", "meaning", "unit"]
+        for lab in res.labels:
+            head += [f"{lab}: bare", f"{lab}: damped", "change"]
+            if lim is not None:
+                head.append(f"{lab}: EN 50318 range")
+        ranged = (" Values outside the EN 50318 AC-Simple range at this speed are marked."
+                  if lim is not None else "")
+        table = nb.table(f"bare-vs-design-{v:g}", f"{speed_text(v)}: the line without added "
+                         f"dampers (bare) against the recommended design ({res.designs[r]}) on "
+                         "every EN 50318 statistic; a change is marked red where it is "
+                         f"unfavourable, green where favourable.{ranged}", head, srows)
+        cases.append({"speed": speed_text(v), "design": res.designs[r], "row": r,
+                      "costs": costs(res, r), "table": table, "ranged": lim is not None})
+    return {"recommended": rec, "cases": cases,
+            "damping": _damping_table(nb, res, design.recommended)}
+
+
+def _damping_table(nb, res, recommended):
+    f = res.group_freq_hz
+    if not np.any(f) or not np.isfinite(res.added_gamma[list(recommended)]).all():
+        return None
+    rows_used = list(dict.fromkeys(int(r) for r in recommended))
+    head = ["group", "f range [Hz]"]
+    for r in rows_used:
+        head += [f"added Gamma [1/s]: {res.designs[r]}", "added zeta [%]"]
+    rows = []
+    for g in range(f.shape[0]):
+        mid = 0.5 * (f[g, 0] + f[g, 1])
+        line = [cell(g + 1, "num"), cell(f"{fixed(f[g, 0], 3)}-{fixed(f[g, 1], 3)}", "num")]
+        for r in rows_used:
+            ga = res.added_gamma[r, g]
+            line += [cell(num(ga, 3), "num"),
+                     cell(num(100 * ga / (2 * math.pi * mid), 3) if mid > 0 else "n/a", "num")]
+        rows.append(line)
+    return nb.table("added-damping", "Damping the recommended design adds to each mode group "
+                    "of the line (mean over the group's poles); zeta as Gamma / (2 pi f) at the "
+                    "middle of the group's frequency range.", head, rows)
+
+
+# ----------------------------------------------------------------------------- optimisation
+def optimisation_section(nb, design, not_run):
+    """Pareto scatter per speed, delta_sigma maps of the grid, Pareto tables, the searches.
+
+    Parameters
+    ----------
+    nb : Numbering
+    design : DesignStudy
+    not_run : list
+        ``(part, reason)`` appended for a figure that cannot be drawn.
+
+    Returns
+    -------
+    dict
+        ``{"pareto_figures", "maps", "pareto_tables", "searches", "failures"}``.
+    """
+    from polelocus.views.figures.study import delta_maps_figure, pareto_figure
+
+    res = design.results
+    figs = []
+    for i, v in enumerate(res.speeds):
+        figs.append(nb.figure(f"pareto-{v:g}", f"{speed_text(v)}: sigma of the leading against "
+                              "the trailing pantograph for every evaluated design, the Pareto "
+                              "front, the line without added dampers (dashed) and the "
+                              "recommended design (star).",
+                              figure_svg(pareto_figure(res, float(v),
+                                                       recommended=int(design.recommended[i])),
+                                         f"fig-pareto-{v:g}")))
+    maps = None
+    if design.grid is None:
+        not_run.append(("delta_sigma maps", "the grid was not run ("
+                        + "; ".join(n for n in design.not_run if n.startswith("grid"))
+                        + ")"))
+    else:
+        try:
+            maps = nb.figure("delta-maps", "delta_sigma of each pantograph over the design "
+                             "grid (damper offset from the support against damper value), one "
+                             "row per speed; blue: sigma reduced, red: increased.",
+                             figure_svg(delta_maps_figure(design.grid), "fig-delta-maps"))
+        except Exception as err:          # noqa: BLE001 - a figure that cannot be drawn
+            not_run.append(("delta_sigma maps", f"{type(err).__name__}: {err}"))
+    tables = []
+    done = np.array([s == "done" for s in res.status])
+    for i, v in enumerate(res.speeds):
+        rows = np.flatnonzero(res.at_speed(v) & res.pareto & done)
+        rows = rows[np.argsort(res.sigma[rows, 0], kind="stable")]
+        body = []
+        for r in rows:
+            line = [_design_cell(res.designs[r]), cell(f"{res.offset[r]:+g}", "num"),
+                    cell(f"{res.value[r]:g}", "num")]
+            for p in range(len(res.labels)):
+                line += [cell(fixed(res.sigma[r, p]), "num"), cell(signed(res.delta[r, p]),
+                                                                    "num")]
+            line.append(cell(num(res.pole_metric[r], 3), "num"))
+            line.append(cell("recommended" if r == design.recommended[i] else ""))
+            body.append(line)
+        head = ["design", "d [m]", "c [N s/m]"]
+        for lab in res.labels:
+            head += [f"sigma {lab} [N]", f"delta {lab} [%]"]
+        head += ["added Gamma, all groups [1/s]", "note"]
+        tables.append(nb.table(f"pareto-table-{v:g}", f"{speed_text(v)}: the Pareto-optimal "
+                               "designs "
+                               f"({len(rows)} of {int((res.at_speed(v) & done).sum())} "
+                               f"evaluated), by sigma of the leading pantograph; bare line: "
+                               + ", ".join(f"{lab} {fixed(res.reference_sigma[i, p])} N"
+                                           for p, lab in enumerate(res.labels)) + ".",
+                               head, body))
+    searches = None
+    if design.searches:
+        srows = [[cell(speed_text(v), "nowrap"), cell(s.n_evaluations, "num"),
+                  cell(s.population, "num"),
+                  cell(f"{s.generations_run} of {s.generations}", "num"), cell(s.seed, "num"),
+                  cell(int(np.sum(s.front)), "num")]
+                 for v, s in zip(res.speeds, design.searches)]
+        searches = nb.table("searches", "The NSGA-II searches (one per speed).",
+                            ["speed", "designs evaluated", "population", "generations run",
+                             "seed", "on its front"], srows)
+    return {"pareto_figures": figs, "maps": maps, "pareto_tables": tables,
+            "searches": searches,
+            "failures": [f"{d} at {v:g} km/h: {r}" for d, v, r in res.failures()]}
+
+
+# ----------------------------------------------------------------------------- histories
+def histories_section(nb, design, not_run):
+    """Best, worst and reference filtered contact forces and moving std, per speed.
+
+    Parameters
+    ----------
+    nb : Numbering
+    design : DesignStudy
+    not_run : list
+        ``(part, reason)`` appended for a speed without histories.
+
+    Returns
+    -------
+    dict or None
+        ``{"figures", "table"}``; None when no history ran.
+    """
+    from polelocus.studies.spec import Design
+    from polelocus.views.figures.study import histories_figure
+
+    res = design.results
+    hist = [(h["name"], Design.from_dict(h["design"]), float(h["speed_kmh"]), h["payload"])
+            for h in design.histories]
+    figs, rows = [], []
+    for i, v in enumerate(res.speeds):
+        at = [h for h in hist if math.isclose(h[2], float(v))]
+        if not any(h[3] is not None for h in at):
+            not_run.append((f"contact-force histories at {speed_text(v)}",
+                            "every run failed" if at else "none recorded"))
+            continue
+        figs.append(nb.figure(f"histories-{v:g}", f"{speed_text(v)}: 0-20 Hz contact force "
+                              "(top) and its one-span moving standard deviation (bottom) of "
+                              "the best (recommended), the worst design and the line without "
+                              "added dampers, over the analysis section.",
+                              figure_svg(histories_figure(at, speed=float(v)),
+                                         f"fig-histories-{v:g}")))
+        for name, r in (("best", int(design.recommended[i])), ("worst", int(design.worst[i]))):
+            rows.append([cell(speed_text(v), "nowrap"), cell(name),
+                         _design_cell(res.designs[r])]
+                        + [c for p in range(len(res.labels)) for c in
+                           (cell(fixed(res.sigma[r, p]), "num"),
+                            cell(signed(res.delta[r, p]), "num"))])
+        rows.append([cell(speed_text(v), "nowrap"), cell("reference"), cell("no added dampers")]
+                    + [c for p in range(len(res.labels)) for c in
+                       (cell(fixed(res.reference_sigma[i, p]), "num"), cell("0.0", "num"))])
+    if not figs:
+        return None
+    head = ["speed", "curve", "design"]
+    for lab in res.labels:
+        head += [f"sigma {lab} [N]", f"delta {lab} [%]"]
+    table = nb.table("histories", "The designs of the history figures.", head, rows)
+    return {"figures": figs, "table": table}
+
+
+# ----------------------------------------------------------------------------- sweep
+def sweep_section(nb, sweep):
+    """delta_sigma of one design against train speed for each pantograph spacing.
+
+    Parameters
+    ----------
+    nb : Numbering
+    sweep : SpeedSweep
+
+    Returns
+    -------
+    dict
+        ``{"sweep", "figure", "table"}``.
+    """
+    from polelocus.views.figures.study import speed_sweep_figure
+
+    fig = nb.figure("speed-sweep", f"delta_sigma of {sweep.design.label()} against train "
+                    "speed for each pantograph spacing (mean uplift force by EN 50367 at each "
+                    "speed); below 0 the design helps.",
+                    figure_svg(speed_sweep_figure(sweep), "fig-speed-sweep"))
+    rows = []
+    for a, s in enumerate(sweep.spacings):
+        for j, v in enumerate(sweep.speeds):
+            line = [cell(f"{s:g}", "num"), cell(f"{v:g}", "num"),
+                    cell(fixed(sweep.mean_force[j], 1), "num")]
+            for p in range(len(sweep.labels)):
+                line += [cell(fixed(sweep.sigma_ref[a, j, p]), "num"),
+                         cell(fixed(sweep.sigma[a, j, p]), "num"),
+                         cell(signed(sweep.delta[a, j, p]), "num")]
+            st = status_text(sweep.status[a, j])
+            line.append(cell(st, "" if st == "done" else "fail small"))
+            rows.append(line)
+    head = ["spacing [m]", "speed [km/h]", "mean force [N]"]
+    for lab in sweep.labels:
+        head += [f"sigma {lab} bare [N]", f"sigma {lab} damped [N]", f"delta {lab} [%]"]
+    head.append("status")
+    table = nb.table("speed-sweep-table", f"The speed and spacing sweep of {sweep.design.label()} "
+                     f"({sweep.rule or 'design given'}).", head, rows)
+    return {"sweep": sweep, "figure": fig, "table": table}
+
+
+# ----------------------------------------------------------------------------- screening
+def screening_dict(design):
+    """``{(speed, pantograph): Screening}`` from the study's tuples."""
+    out = {}
+    for key, s in zip(design.screening_keys, design.screening):
+        v, lab = key.split(" ", 1)
+        out[(float(v), lab)] = s
+    return out
+
+
+def screening_section(nb, design):
+    """How well the pole metric (added damping) ranks the designs: figure and table.
+
+    Parameters
+    ----------
+    nb : Numbering
+    design : DesignStudy
+        With a grid and its screening.
+
+    Returns
+    -------
+    dict
+        ``{"figure", "table"}``.
+    """
+    from polelocus.views.figures.study import pole_metric_figure
+
+    scr = screening_dict(design)
+    fig = nb.figure("pole-metric", "delta_sigma of every grid design against its pole metric "
+                    "(the damping it adds, summed over the mode groups), per speed and "
+                    "pantograph; rho: Spearman rank correlation.",
+                    figure_svg(pole_metric_figure(design.grid, scr), "fig-pole-metric"))
+    rows = []
+    for (v, lab), s in scr.items():
+        for r in s.rows():
+            rows.append([cell(speed_text(v), "nowrap"), cell(lab), cell(signed(s.rho, 2), "num"),
+                         cell(f"{100 * r['fraction']:g} %", "num"),
+                         cell(f"{r['kept']} of {s.n_designs}", "num"),
+                         cell(signed(r["best_kept"]), "num"), cell(r["best_kept_rank"], "num"),
+                         cell("yes" if r["found_best"] else "no",
+                              "pass" if r["found_best"] else "fail"),
+                         cell(signed(r["grid_best"]), "num")])
+    table = nb.table("screening", "Pole-metric screening: had only the designs with the most "
+                     "added damping been simulated, what would have been found (delta_sigma in "
+                     "%; rank 1 is the grid's best).",
+                     ["speed", "pantograph", "rho", "kept", "runs", "best kept [%]",
+                      "its rank", "grid best found", "grid best [%]"], rows)
+    return {"figure": fig, "table": table}
