@@ -48,4 +48,5 @@ if __name__ == "__main__":
     from polelocus.cli.common import labelled_bars
     ds = run(args[0] if args else "reports/design-study", fast="--quick" in sys.argv,
              progress=labelled_bars(""))
-    print(design_markdown(ds.results, ds.recommended, ds.screening, ds.sweep))
+    print(design_markdown(ds.results, ds.recommended_by_speed(), ds.screening_map() or None,
+                          ds.sweep))

@@ -296,3 +296,44 @@ def test_speed_and_parameter_sweeps_compare_the_design_with_the_bare_line(study_
     assert ps.sigma_ref[0, 0, 0] != ps.sigma_ref[1, 0, 0]
     with pytest.raises(ParameterError, match="sweep.parameter"):
         parameter_sweep(runner, design, "line.no_such_field", [1.0])
+
+
+@pytest.mark.slow
+def test_a_dask_worker_killed_mid_study_the_study_still_completes(study_file, tmp_path):
+    import threading
+    from distributed import LocalCluster
+    from polelocus.runtime.cluster import DaskExecutor
+    study = load_study(study_file)
+    expected = grid(StudyRunner(study, str(tmp_path / "local"), executor=Executor(1)))
+    out = {}
+
+    def run(address):
+        runner = StudyRunner(study, str(tmp_path / "dask"), executor=DaskExecutor(address))
+        try:
+            out["res"] = grid(runner)
+        except BaseException as err:          # noqa: BLE001 - reported below
+            out["err"] = err
+        finally:
+            runner.close()
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None, host="127.0.0.1") as cluster:
+        t = threading.Thread(target=run, args=(cluster.scheduler_address,))
+        t.start()
+        # wait until a transient is being computed, then kill its worker (SIGKILL)
+        deadline, killed = time.time() + 60, False
+        while time.time() < deadline and not killed and t.is_alive():
+            busy = [ts.processing_on.address for ts in list(cluster.scheduler.tasks.values())
+                    if ts.state == "processing" and ts.processing_on is not None]
+            for nanny in list(cluster.workers.values()):
+                if busy and nanny.worker_address == busy[0] and nanny.process is not None:
+                    os.kill(nanny.process.pid, signal.SIGKILL)
+                    killed = True
+                    break
+            time.sleep(0.02)
+        t.join(300)
+    assert killed, "no evaluation was caught running"
+    assert "err" not in out, out.get("err")
+    res = out["res"]
+    assert all(s == "done" for s in res.status)
+    assert np.array_equal(res.sigma, expected.sigma)

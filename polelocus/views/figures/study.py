@@ -125,12 +125,15 @@ def pareto_figure(results, speed, recommended=None, ax=None):
     ax.axvline(ref[0], color=REFERENCE, ls="--", lw=0.9, zorder=1)
     ax.axhline(ref[1], color=REFERENCE, ls="--", lw=0.9, zorder=1,
                label=f"no added dampers ({ref[0]:.2f} N, {ref[1]:.2f} N)")
-    ax.annotate(f"sigma_{_short(lab[0])} = {ref[0]:.2f} N", (ref[0], 1.0),
-                xycoords=("data", "axes fraction"), xytext=(3, -3), textcoords="offset points",
-                ha="left", va="top", fontsize=7, color=REFERENCE, rotation=90, bbox=_LABEL_BOX)
-    ax.annotate(f"sigma_{_short(lab[1])} = {ref[1]:.2f} N", (1.0, ref[1]),
-                xycoords=("axes fraction", "data"), xytext=(-3, 3), textcoords="offset points",
-                ha="right", va="bottom", fontsize=7, color=REFERENCE, bbox=_LABEL_BOX)
+    # the labels sit at the far ends of their lines from the reference corner (the
+    # reference usually lies at the top right of the cloud, the Pareto front below-left)
+    ax.annotate(f"sigma_{_short(lab[0])} = {ref[0]:.2f} N", (ref[0], 0.0),
+                xycoords=("data", "axes fraction"), xytext=(3, 3), textcoords="offset points",
+                ha="left", va="bottom", fontsize=7, color=REFERENCE, rotation=90,
+                bbox=_LABEL_BOX)
+    ax.annotate(f"sigma_{_short(lab[1])} = {ref[1]:.2f} N", (0.0, ref[1]),
+                xycoords=("axes fraction", "data"), xytext=(3, 3), textcoords="offset points",
+                ha="left", va="bottom", fontsize=7, color=REFERENCE, bbox=_LABEL_BOX)
     if recommended is not None and np.isfinite(results.sigma[recommended, :2]).all():
         ax.plot(results.sigma[recommended, 0], results.sigma[recommended, 1], "*",
                 color=WORST, mec="k", mew=0.6, ms=14, zorder=4,
