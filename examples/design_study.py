@@ -8,7 +8,7 @@ speed, the pole-metric screening, the best / worst / reference force histories a
 speed (250-330 km/h) and spacing (100 m, 200 m) sweep of the recommended design.
 
 Run ``python examples/design_study.py [OUTDIR]`` (about 25 minutes on 2 cores), or
-``--quick`` for the setting the test suite runs (offsets every 5 m, values every 130 N s/m,
+``--quick`` for the setting the test suite runs (offsets every 10 m, values every 130 N s/m,
 population 8 for 3 generations, 3 sweep speeds at one spacing: about 2 minutes). The study
 folder keeps every evaluation in ``study.sqlite``: an interrupted run resumes.
 """

@@ -16,8 +16,8 @@ def test_quick_design_study_runs_end_to_end(tmp_path):
     res = ds.results
     assert list(res.speeds) == [275.0, 320.0]
     assert len(ds.searches) == 2 and ds.grid is not None and ds.sweep is not None
-    # 5 offsets x 3 values at each speed (the search draws from the same levels)
-    assert ds.grid.sigma.shape == (30, 2)
+    # 3 offsets x 3 values at each speed (the search draws from the same levels)
+    assert ds.grid.sigma.shape == (18, 2)
     for v, r in zip(res.speeds, ds.recommended):
         m = res.at_speed(v)
         assert res.pareto[r] and res.speed[r] == v
@@ -25,7 +25,8 @@ def test_quick_design_study_runs_end_to_end(tmp_path):
     assert list(ds.sweep.speeds) == [250.0, 290.0, 330.0]
     assert np.isfinite(ds.sweep.delta).all()
     assert len(ds.screening) == 4
-    rows = list(csv.DictReader(open(tmp_path / "designs" / "pareto.csv")))
+    with open(tmp_path / "designs" / "pareto.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
     assert rows and all(r["speed_kmh"] in ("275", "320", "275.0", "320.0") for r in rows)
     md = (tmp_path / "design_study.md").read_text()
     assert "275" in md and "320" in md

@@ -293,7 +293,7 @@ def _add_study(sp, quick=True):
                          "tcp://127.0.0.1:8786 (needs pip install 'polelocus[dask]')")
     if quick:
         sp.add_argument("--quick", action="store_true",
-                        help="coarse design space (offsets every 5 m, values every 130 N "
+                        help="coarse design space (offsets every 10 m, values every 130 N "
                              "s/m), a small search (population 8, 3 generations) and 3 "
                              "sweep speeds")
     add_filter(sp)

@@ -524,9 +524,10 @@ def fingerprint(study):
 def quick(study):
     """The quick setting of a study: a coarse design space and a small search.
 
-    Offsets every 5 m and values every 130 N s/m over the same ranges when those steps
-    divide them (else the ends only), population 8 and 3 generations, and a speed sweep at
-    250, 290 and 330 km/h at the study's spacing only.
+    Offsets every 10 m and values every 130 N s/m over the same ranges when those steps
+    divide them (else the ends only; the default space gives 3 x 3 designs), population 8
+    and 3 generations, and a speed sweep at 250, 290 and 330 km/h at the study's spacing
+    only.
 
     Parameters
     ----------
@@ -541,7 +542,7 @@ def quick(study):
     def coarse(lo, hi, step):
         n = (hi - lo) / step
         return step if abs(n - round(n)) < 1e-9 and n >= 1 else max(hi - lo, 1.0)
-    design = d.replace(offset_step=coarse(d.offset_min, d.offset_max, 5.0),
+    design = d.replace(offset_step=coarse(d.offset_min, d.offset_max, 10.0),
                        value_step=coarse(d.value_min, d.value_max, 130.0))
     alg = study.algorithm.replace(population=8, generations=3)
     sweep = study.sweep.replace(speeds_kmh=(250.0, 290.0, 330.0), spacings=(study.spacing,))
