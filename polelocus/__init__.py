@@ -37,6 +37,7 @@ _LAZY = {
     "assemble": "ritz.assembly:assemble", "solve_poles": "ritz.eigen:solve_poles",
     "PoleSolver": "ritz.eigen:PoleSolver", "PoleSet": "ritz.eigen:PoleSet",
     "poles": "ritz.solve:poles", "locus": "loci.sweeps:locus", "Locus": "loci.tracking:Locus",
+    "explore": "views.explorer:explore",
     "verify": "studies.verification:verify", "VerifyReport": "studies.verification:VerifyReport",
     "simulate": "fe.transient:simulate", "Run": "fe.run:Run",
     "validate": "en50318.validation:validate_en50318",

@@ -130,3 +130,5 @@ def test_study_command_writes_report(tmp_path):
     # no transients: the design sections are listed as not run, not filled in
     assert "Not run" in html and (tmp_path / "report.pdf").stat().st_size > 10_000
     assert (tmp_path / "study.sqlite").exists()
+    # the report links the explorer page of its study, written beside it
+    assert (tmp_path / "explorer.html").is_file() and 'href="explorer.html"' in html

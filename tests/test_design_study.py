@@ -239,27 +239,6 @@ def test_kill_9_mid_study_then_restart_loses_nothing_and_computes_nothing_twice(
     assert b["results"] == c["results"]
 
 
-def test_a_study_on_a_dask_cluster_equals_the_local_pool(study_file, tmp_path):
-    from distributed import LocalCluster
-    from polelocus.contract import same
-    from polelocus.runtime.cluster import DaskExecutor
-    study = load_study(study_file)
-    local = grid(StudyRunner(study, str(tmp_path / "local"), executor=Executor(2)))
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None, host="127.0.0.1") as cluster:
-        runner = StudyRunner(study, str(tmp_path / "dask"),
-                             executor=DaskExecutor(cluster.scheduler_address))
-        try:
-            remote = grid(runner)
-        finally:
-            runner.close()
-    # transients are bit-identical; the pole summaries agree to rounding (BLAS threads)
-    assert np.array_equal(local.sigma, remote.sigma)
-    assert local.designs == remote.designs
-    np.testing.assert_allclose(local.pole_metric, remote.pole_metric, rtol=1e-8)
-    assert same(local.pareto, remote.pareto)
-
-
 def test_cli_status_and_model_print_the_study(study_file, tmp_path):
     cwd = str(tmp_path)
     r = _run_cli(["grid", study_file, "-o", "out", "--quiet", "--workers", "1"], cwd,
@@ -299,12 +278,12 @@ def test_speed_and_parameter_sweeps_compare_the_design_with_the_bare_line(study_
 
 
 @pytest.mark.slow
-def test_a_dask_worker_killed_mid_study_the_study_still_completes(study_file, tmp_path):
+def test_a_dask_study_survives_a_killed_worker_and_equals_the_local_pool(study_file, tmp_path):
     import threading
     from distributed import LocalCluster
     from polelocus.runtime.cluster import DaskExecutor
     study = load_study(study_file)
-    expected = grid(StudyRunner(study, str(tmp_path / "local"), executor=Executor(1)))
+    expected = grid(StudyRunner(study, str(tmp_path / "local"), executor=Executor(2)))
     out = {}
 
     def run(address):
@@ -336,4 +315,9 @@ def test_a_dask_worker_killed_mid_study_the_study_still_completes(study_file, tm
     assert "err" not in out, out.get("err")
     res = out["res"]
     assert all(s == "done" for s in res.status)
+    # the same results as the local pool: transients bit-identical, pole summaries to
+    # rounding (BLAS threads), the same Pareto set
+    assert res.designs == expected.designs
     assert np.array_equal(res.sigma, expected.sigma)
+    np.testing.assert_allclose(res.pole_metric, expected.pole_metric, rtol=1e-8)
+    assert np.array_equal(res.pareto, expected.pareto)

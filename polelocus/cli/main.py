@@ -33,7 +33,7 @@ exit status: 0 ok, 1 failed computation or check, 2 bad input"""
 def parser():
     """The argument parser of every command (also used to document them)."""
     from polelocus._version import __version__
-    from polelocus.cli import dynamics, poles, studies
+    from polelocus.cli import dynamics, explore, poles, studies
     p = Parser(prog="polelocus", description=DESCRIPTION, epilog=EPILOG)
     p.add_argument("--version", action="version", version=f"polelocus {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser,
@@ -41,6 +41,7 @@ def parser():
     poles.register(sub)
     dynamics.register(sub)
     studies.register(sub)
+    explore.register(sub)
     return p
 
 

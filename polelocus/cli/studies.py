@@ -131,10 +131,18 @@ def _render(args, runner, settings, outdir):
     inputs = gather(runner, date=args.date, quick=settings["quick"],
                     run_design=settings["dynamics"], poles_steps=settings.get("poles_steps"),
                     workers=getattr(args, "workers", None))
+    explorer = None
+    if inputs.explorer is not None:
+        from polelocus.views.explorer import PAGE, write_explorer
+        g = inputs.explorer
+        info = write_explorer(g, outdir, title=f"Pole-locus explorer: {inputs.study.study.name}")
+        explorer = {"href": PAGE, "positions": int(g.positions.size),
+                    "values": int(g.values.size), "groups": int(len(set(g.group.tolist()))),
+                    "worst_mac": info["worst_mac"], "megabytes": info["page_bytes"] / 1e6}
     out = render_report(outdir, study=inputs.study, provenance=inputs.provenance,
                         design=inputs.design, poles=inputs.poles,
                         verification=inputs.verification, compliance=inputs.compliance,
-                        velocity=inputs.velocity, templates=args.templates)
+                        velocity=inputs.velocity, explorer=explorer, templates=args.templates)
     if inputs.design is not None:
         ds = inputs.design
         write_text(os.path.join(outdir, "design_study.md"),

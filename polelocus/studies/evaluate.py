@@ -26,7 +26,7 @@ __all__ = ["EvalCase", "transient_case", "poles_case", "curves_case", "velocity_
            "model_case", "evaluate", "pole_metric"]
 
 #: Kinds of evaluation held by a study store.
-KINDS = ("transient", "poles", "curves", "velocity", "pole_study", "verify")
+KINDS = ("transient", "poles", "curves", "velocity", "pole_study", "verify", "pole_grid")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -242,8 +242,19 @@ def _run_verify(case):
     return {"verify": verify(case.model).to_dict()}, None
 
 
+def _run_pole_grid(case):
+    from polelocus.loci.grid import pole_grid
+    from polelocus.runtime.executor import Executor
+
+    opts = dict(case.options)
+    grid = pole_grid(case.model, positions=opts["positions"], values=opts["values"],
+                     groups=opts.get("groups"), executor=Executor(opts.get("workers")))
+    return {"pole_grid": grid.to_dict()}, None
+
+
 _RUNNERS = {"transient": _run_transient, "poles": _run_poles, "curves": _run_curves,
-            "velocity": _run_velocity, "pole_study": _run_pole_study, "verify": _run_verify}
+            "velocity": _run_velocity, "pole_study": _run_pole_study, "verify": _run_verify,
+            "pole_grid": _run_pole_grid}
 
 
 def velocity_case(study, design, speed_kmh):
@@ -266,14 +277,16 @@ def velocity_case(study, design, speed_kmh):
 
 
 def model_case(study, kind, **options):
-    """An evaluation of the bare line's pole model: ``"pole_study"`` or ``"verify"``.
+    """An evaluation of the bare line's pole model: a pole study, verify or a pole grid.
 
     Parameters
     ----------
     study : Study
-    kind : {"pole_study", "verify"}
+    kind : {"pole_study", "verify", "pole_grid"}
+        ``"pole_grid"``: the explorer's grid (:func:`polelocus.loci.grid.pole_grid`).
     **options
-        ``positions`` and ``values`` of a pole study; ``workers`` (not part of the key).
+        ``positions`` and ``values`` of a pole study or grid, ``groups`` of a grid;
+        ``workers`` (not part of the key).
 
     Returns
     -------

@@ -14,10 +14,14 @@ from polelocus.studies.design import design_study, row_design
 from polelocus.studies.evaluate import model_case, transient_case, velocity_case
 from polelocus.studies.spec import Design, fingerprint
 
-__all__ = ["ReportInputs", "gather", "POLE_STEPS"]
+__all__ = ["ReportInputs", "gather", "POLE_STEPS", "EXPLORER_GRID"]
 
 #: Steps (positions, values) of the report's pole study: full and quick setting.
 POLE_STEPS = {"full": (111, 101), "quick": (23, 21)}
+
+#: Grid (positions, values, groups) of the explorer page beside the report: the issue's
+#: default explorer, and a coarse one for the quick setting.
+EXPLORER_GRID = {"full": (56, 16, 8), "quick": (12, 6, 4)}
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -37,6 +41,8 @@ class ReportInputs:
         speeds are not the reference speeds of the ranges).
     velocity : VelocityDifference or None
         Of the recommended design at the first speed.
+    explorer : PoleGrid or None
+        The grid of the interactive pole-locus explorer page.
     not_run : tuple of str
     """
 
@@ -47,6 +53,7 @@ class ReportInputs:
     verification: object = None
     compliance: object = None
     velocity: object = None
+    explorer: object = None
     not_run: tuple = ()
 
 
@@ -70,7 +77,7 @@ def _compliance(runner):
 
 
 def gather(runner, *, date, quick=False, run_design=True, run_poles=True, run_verify=True,
-           poles_steps=None, workers=None):
+           run_explorer=True, poles_steps=None, workers=None):
     """Run or read back every input of the design report of ``runner.study``.
 
     Parameters
@@ -80,7 +87,7 @@ def gather(runner, *, date, quick=False, run_design=True, run_poles=True, run_ve
         Date printed in the report (passed in by the caller).
     quick : bool
         The quick setting of the pole study (:data:`POLE_STEPS`).
-    run_design, run_poles, run_verify : bool
+    run_design, run_poles, run_verify, run_explorer : bool
         Which parts to run; a part not run is listed in ``not_run``.
     poles_steps : tuple of int, optional
         Steps (positions, values) of the pole study; default :data:`POLE_STEPS`, and
@@ -134,10 +141,22 @@ def gather(runner, *, date, quick=False, run_design=True, run_poles=True, run_ve
             not_run.append(f"numerical verification: failed ({rec['reason']})")
     else:
         not_run.append("numerical verification: not asked for")
-    compliance, why = _compliance(runner)
+    explorer = None
+    if run_explorer:
+        from polelocus.loci.grid import PoleGrid
+        n_pos, n_val, groups = EXPLORER_GRID["quick" if quick else "full"]
+        groups = min(groups, study.model.poles.n_groups)
+        rec = runner.evaluate([model_case(study, "pole_grid", positions=n_pos, values=n_val,
+                                          groups=groups, workers=workers)],
+                              "explorer grid", local=True)[0]
+        if rec["status"] == "done":
+            explorer = PoleGrid.from_dict(rec["payload"]["pole_grid"])
+        else:
+            not_run.append(f"explorer: the pole grid failed ({rec['reason']})")
+    compliance, why = _compliance(runner) if run_design else (None, None)
     if why:
         not_run.append(why)
     provenance = {"version": __version__, "input_hash": fingerprint(study), "date": date}
     return ReportInputs(study=study, provenance=provenance, design=design, poles=poles,
                         verification=verification, compliance=compliance, velocity=velocity,
-                        not_run=tuple(not_run))
+                        explorer=explorer, not_run=tuple(not_run))

@@ -293,7 +293,7 @@ def _write_pdf(html, outdir, path):
 
 # ----------------------------------------------------------------------------- render
 def render_report(outdir, *, study, provenance, design=None, poles=None, verification=None,
-                  compliance=None, velocity=None, templates=None, pdf=True):
+                  compliance=None, velocity=None, explorer=None, templates=None, pdf=True):
     """Write the design report of a study as ``report.html`` and ``report.pdf``.
 
     Each section is drawn from the result it needs; a result not given (None) leaves its
@@ -319,6 +319,10 @@ def render_report(outdir, *, study, provenance, design=None, poles=None, verific
         EN 50318 AC-Simple checks of the simulator (both speeds, both pantographs).
     velocity : VelocityDifference or dict, optional
         CW-MW velocity difference over one span (or ``{case text: VelocityDifference}``).
+    explorer : dict, optional
+        The interactive explorer page beside the report: ``{"href"`` (relative link),
+        ``"positions"``, ``"values"``, ``"groups"``, ``"worst_mac"``, ``"megabytes"}``;
+        the poles section links it.
     templates : str or path-like, optional
         Folder of templates replacing built-in ones of the same relative name.
     pdf : bool
@@ -349,6 +353,7 @@ def render_report(outdir, *, study, provenance, design=None, poles=None, verific
     context = {"title": title, "study": study, "model": study.model, "provenance": prov,
                "iso_date": prov["date"] if _ISO_DATE.match(prov["date"]) else "",
                "sections": sections, "not_run": not_run, "items": items,
+               "explorer": explorer,
                "css": Markup(css_source),
                "n_figures": sum(1 for i in items.values() if i["kind"] == "figure"),
                "n_tables": sum(1 for i in items.values() if i["kind"] == "table"),
