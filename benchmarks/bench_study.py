@@ -112,8 +112,12 @@ def main(argv=None):
                           dashboard_address=None, host="127.0.0.1") as cluster:
             with DaskExecutor(cluster.scheduler_address) as ex:
                 wd, _, _ = _timed(study, designs, ex, args.speed)
+                # the same batch again on the same (now warm) workers: a long study pays
+                # the workers' imports and numba cache load once, not per batch
+                wd2, _, _ = _timed(study, designs, ex, args.speed)
         print(f"Dask LocalCluster 2 workers {wd:7.1f} s  ({100 * (wd / w2 - 1):+5.1f} % "
-              "against the local pool; target within 10 %)")
+              "against the local pool, new workers; target within 10 %)")
+        print(f"  the same, warm workers    {wd2:7.1f} s  ({100 * (wd2 / w2 - 1):+5.1f} %)")
     print(f"fully stored re-run         {rerun:7.2f} s  (target <= 5 s)")
     full = 588 + 2
     per = w2 / n + 0.5 * 0.5 * t_poles / 3       # + one pole summary per design (2 speeds)
