@@ -321,3 +321,23 @@ def test_a_dask_study_survives_a_killed_worker_and_equals_the_local_pool(study_f
     assert np.array_equal(res.sigma, expected.sigma)
     np.testing.assert_allclose(res.pole_metric, expected.pole_metric, rtol=1e-8)
     assert np.array_equal(res.pareto, expected.pareto)
+
+
+def test_per_span_layouts_are_searched_and_refused_by_the_grid(tmp_path):
+    text = STUDY.replace("[design]\n", "[design]\nlayout = \"per-span\"\n").replace(
+        "population = 6\ngenerations = 2", "population = 4\ngenerations = 1")
+    study = load_study(write_study(tmp_path, text))
+    runner = StudyRunner(study, str(tmp_path / "out"), executor=Executor(2))
+    with pytest.raises(ParameterError, match="design.layout"):
+        grid(runner)
+    res, searches = optimise(runner)
+    (search,) = searches.values()
+    assert search.X.shape[1] == 2 * 6               # an offset and a value per span
+    assert len(res.designs) == search.n_evaluations
+    assert all(d.startswith("per span") for d in res.designs)
+    assert np.isnan(res.offset).all() and np.isfinite(res.sigma).all()
+    # each design's layout puts its own damper in each span
+    d = Design((-5.0, 0.0, 5.0, -5.0, 0.0, 5.0), (40.0, 170.0, 300.0, 40.0, 170.0, 300.0))
+    layout = d.layout(study.model.line)
+    assert layout.positions == (50.0, 0.0, 5.0, 50.0, 0.0, 5.0)
+    assert layout.values == d.values
