@@ -132,3 +132,4 @@ def test_study_command_writes_report(tmp_path):
     assert (tmp_path / "study.sqlite").exists()
     # the report links the explorer page of its study, written beside it
     assert (tmp_path / "explorer.html").is_file() and 'href="explorer.html"' in html
+    assert "12 positions x\n6 values" in html and "built-in method" not in html

@@ -136,8 +136,8 @@ def _render(args, runner, settings, outdir):
         from polelocus.views.explorer import PAGE, write_explorer
         g = inputs.explorer
         info = write_explorer(g, outdir, title=f"Pole-locus explorer: {inputs.study.study.name}")
-        explorer = {"href": PAGE, "positions": int(g.positions.size),
-                    "values": int(g.values.size), "groups": int(len(set(g.group.tolist()))),
+        explorer = {"href": PAGE, "n_positions": int(g.positions.size),
+                    "n_values": int(g.values.size), "n_groups": int(len(set(g.group.tolist()))),
                     "worst_mac": info["worst_mac"], "megabytes": info["page_bytes"] / 1e6}
     out = render_report(outdir, study=inputs.study, provenance=inputs.provenance,
                         design=inputs.design, poles=inputs.poles,

@@ -321,8 +321,8 @@ def render_report(outdir, *, study, provenance, design=None, poles=None, verific
         CW-MW velocity difference over one span (or ``{case text: VelocityDifference}``).
     explorer : dict, optional
         The interactive explorer page beside the report: ``{"href"`` (relative link),
-        ``"positions"``, ``"values"``, ``"groups"``, ``"worst_mac"``, ``"megabytes"}``;
-        the poles section links it.
+        ``"n_positions"``, ``"n_values"``, ``"n_groups"``, ``"worst_mac"``,
+        ``"megabytes"}``; the poles section links it.
     templates : str or path-like, optional
         Folder of templates replacing built-in ones of the same relative name.
     pdf : bool
