@@ -348,29 +348,9 @@ def _design_of(space, x, n_spans):
                   tuple(float(vals[j]) for j in x[n_spans:]))
 
 
-def optimise(runner, progress=None):
-    """NSGA-II search of the design space at each study speed (objectives ``sigma_l``,
-    ``sigma_t``).
-
-    Parameters
-    ----------
-    runner : StudyRunner
-    progress : callable, optional
-        ``progress(label, generation, generations)`` after each generation.
-
-    Returns
-    -------
-    tuple
-        ``(DesignResults, searches)``: the results of every design the searches evaluated
-        (all speeds; ``pareto`` over them), and ``{speed: NsgaResult}``.
-
-    Raises
-    ------
-    ParameterError
-        Bad algorithm settings or a case the simulator refuses (before any work).
-    ImportError
-        pymoo is not installed.
-    """
+def _search(runner, progress=None):
+    """The NSGA-II searches of :func:`optimise`: ``(designs evaluated, {speed: NsgaResult})``,
+    without assembling their results."""
     from polelocus.studies.nsga import nsga2
 
     study = runner.study
@@ -394,10 +374,36 @@ def optimise(runner, progress=None):
                     if progress else None)
         searches[float(v)] = res
         for x in res.X:
-            d = _design_of(space, x, n_spans)
-            designs.setdefault(d, None)
+            designs.setdefault(_design_of(space, x, n_spans), None)
+    return list(designs), searches
+
+
+def optimise(runner, progress=None):
+    """NSGA-II search of the design space at each study speed (objectives ``sigma_l``,
+    ``sigma_t``).
+
+    Parameters
+    ----------
+    runner : StudyRunner
+    progress : callable, optional
+        ``progress(label, generation, generations)`` after each generation.
+
+    Returns
+    -------
+    tuple
+        ``(DesignResults, searches)``: the results of every design the searches evaluated
+        (all speeds; ``pareto`` over them), and ``{speed: NsgaResult}``.
+
+    Raises
+    ------
+    ParameterError
+        Bad algorithm settings or a case the simulator refuses (before any work).
+    ImportError
+        pymoo is not installed.
+    """
+    designs, searches = _search(runner, progress)
     n = sum(r.n_evaluations for r in searches.values())
-    return _assemble(runner, list(designs), "search", n), searches
+    return _assemble(runner, designs, "search", n), searches
 
 
 def collect(runner):
@@ -489,6 +495,25 @@ def row_design(results, row):
     return Design.periodic(results.offset[row], results.value[row])
 
 
+def _paired(recs, shape, k):
+    """Objective ``k`` of (design, bare) record pairs laid out on ``shape``.
+
+    ``recs`` alternate design, bare line, in row-major order of ``shape``. Returns
+    ``(sigma, sigma_ref, status)``: ``shape + (n_p,)`` arrays (NaN where a run failed) and
+    the status per point (``"done"`` or the failure reasons joined).
+    """
+    sig = np.full(shape + (len(LABELS),), np.nan)
+    ref = np.full_like(sig, np.nan)
+    status = np.full(shape, "done", dtype=object)
+    for idx, (rd, rr) in zip(np.ndindex(*shape), zip(recs[::2], recs[1::2])):
+        sig[idx] = _stats_of(rd["payload"], LABELS)[:, k]
+        ref[idx] = _stats_of(rr["payload"], LABELS)[:, k]
+        bad = [r["reason"] for r in (rd, rr) if r["status"] != "done"]
+        if bad:
+            status[idx] = "; ".join(bad)
+    return sig, ref, status.astype(str)
+
+
 # ----------------------------------------------------------------------------- sweeps
 @dataclasses.dataclass(frozen=True, eq=False)
 class SpeedSweep(Result):
@@ -549,25 +574,13 @@ def speed_sweep(runner, design, rule=""):
     k = STAT_NAMES.index(study.objectives.statistic)
     cases = [transient_case(study, d, v, s) for s in spacings for v in speeds
              for d in (design, Design())]
-    recs = runner.evaluate(cases, "speed sweep")
-    shape = (len(spacings), len(speeds))
-    sig = np.full(shape + (len(LABELS),), np.nan)
-    ref = np.full_like(sig, np.nan)
-    status = np.full(shape, "done", dtype=object)
-    it = iter(recs)
-    for i in range(len(spacings)):
-        for j in range(len(speeds)):
-            rd, rr = next(it), next(it)
-            sig[i, j] = _stats_of(rd["payload"], LABELS)[:, k]
-            ref[i, j] = _stats_of(rr["payload"], LABELS)[:, k]
-            bad = [r["reason"] for r in (rd, rr) if r["status"] != "done"]
-            if bad:
-                status[i, j] = "; ".join(bad)
+    sig, ref, status = _paired(runner.evaluate(cases, "speed sweep"),
+                               (len(spacings), len(speeds)), k)
     mean_force = np.array([study.model.operation.uplift_force(v) for v in speeds])
     return SpeedSweep(design=design, rule=rule, speeds=speeds, spacings=spacings,
                       labels=LABELS, statistic=study.objectives.statistic, sigma=sig,
                       sigma_ref=ref, delta=100.0 * (sig - ref) / ref, mean_force=mean_force,
-                      status=status.astype(str))
+                      status=status)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -640,25 +653,13 @@ def parameter_sweep(runner, design, parameter, values):
     sp = lambda m: m.operation.spacing if parameter == "operation.spacing" else None  # noqa
     cases = [transient_case(study, d, v, sp(m), model=m) for m in models for v in speeds
              for d in (design, Design())]
-    recs = runner.evaluate(cases, f"sweep {parameter}")
-    shape = (len(models), len(speeds))
-    sig = np.full(shape + (len(LABELS),), np.nan)
-    ref = np.full_like(sig, np.nan)
-    status = np.full(shape, "done", dtype=object)
-    it = iter(recs)
-    for i in range(len(models)):
-        for j in range(len(speeds)):
-            rd, rr = next(it), next(it)
-            sig[i, j] = _stats_of(rd["payload"], LABELS)[:, k]
-            ref[i, j] = _stats_of(rr["payload"], LABELS)[:, k]
-            bad = [r["reason"] for r in (rd, rr) if r["status"] != "done"]
-            if bad:
-                status[i, j] = "; ".join(bad)
+    sig, ref, status = _paired(runner.evaluate(cases, f"sweep {parameter}"),
+                               (len(models), len(speeds)), k)
     return ParameterSweep(design=design, parameter=parameter,
                           values=np.asarray(values, float), unit=unit, speeds=speeds,
                           labels=LABELS, statistic=study.objectives.statistic, sigma=sig,
                           sigma_ref=ref, delta=100.0 * (sig - ref) / ref,
-                          status=status.astype(str))
+                          status=status)
 
 
 # ------------------------------------------------------------------------- screening
@@ -809,12 +810,10 @@ def design_study(runner, *, run_grid=True, run_search=True, run_sweep=True):
     else:
         not_run.append("grid: not asked for")
     if run_search:
-        search_res, found = optimise(runner)
+        found_designs, found = _search(runner)
         searches = tuple(found[float(v)] for v in study.speeds)
-        space, n_spans = study.design, study.model.line.n_spans
-        for s in searches:
-            for x in s.X:
-                designs.setdefault(_design_of(space, x, n_spans), None)
+        for d in found_designs:
+            designs.setdefault(d, None)
     else:
         not_run.append("search: not asked for")
     if not designs:

@@ -127,6 +127,14 @@ def poles_case(study, design, dropper_lengths=(), model=None):
                     lengths)
 
 
+def _rerun_case(study, design, speed_kmh, kind):
+    """The transient of ``design`` at ``speed_kmh`` run again to keep histories of ``kind``
+    (every ``CURVE_STEP``-th sample); keyed by the transient's key and the step."""
+    c = transient_case(study, design, speed_kmh)
+    key = digest({"kind": kind, "transient": c.key, "step": CURVE_STEP})
+    return dataclasses.replace(c, kind=kind, key=key)
+
+
 def curves_case(study, design, speed_kmh):
     """The force histories of ``design`` at ``speed_kmh`` (figures of the best, the worst
     and the reference designs).
@@ -143,9 +151,7 @@ def curves_case(study, design, speed_kmh):
         Kind ``"curves"``: the transient again, keeping its filtered contact forces and
         one-span moving standard deviations (every ``CURVE_STEP``-th sample).
     """
-    c = transient_case(study, design, speed_kmh)
-    key = digest({"kind": "curves", "transient": c.key, "step": CURVE_STEP})
-    return dataclasses.replace(c, kind="curves", key=key)
+    return _rerun_case(study, design, speed_kmh, "curves")
 
 
 #: Sample step of the stored force histories (0.5 ms x 4 = 2 ms: 25 samples per 20 Hz
@@ -271,9 +277,7 @@ def velocity_case(study, design, speed_kmh):
     EvalCase
         Kind ``"velocity"`` (every ``CURVE_STEP``-th time sample kept).
     """
-    c = transient_case(study, design, speed_kmh)
-    key = digest({"kind": "velocity", "transient": c.key, "step": CURVE_STEP})
-    return dataclasses.replace(c, kind="velocity", key=key)
+    return _rerun_case(study, design, speed_kmh, "velocity")
 
 
 def model_case(study, kind, **options):
